@@ -1,0 +1,180 @@
+//! Integrators on the flat state vector, keeping the attitude on the unit quaternions
+//! (renormalised after every step).
+
+use nalgebra::{Quaternion, UnitQuaternion};
+use tursiops_robot::Vec3;
+
+use crate::error::DynamicsError;
+use crate::state::StateVector;
+
+/// A first-order system `dy/dt = f(t, y)` on the rigid-body state vector.
+pub trait OdeSystem {
+    /// `f(t, y)`. Must not allocate.
+    fn derivative(&mut self, t: f64, y: &StateVector) -> StateVector;
+
+    /// Whether the motion is restricted to the horizontal plane (heave, roll and pitch
+    /// held at zero).
+    fn planar(&self) -> bool {
+        false
+    }
+}
+
+/// A one-step integration method.
+pub trait Integrator {
+    /// Advances `y` from `t` by `dt`.
+    fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &mut StateVector, dt: f64);
+
+    /// A short name ("rk4", ...).
+    fn name(&self) -> &'static str;
+}
+
+/// The classical fourth-order Runge-Kutta method (fixed step).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Rk4;
+
+impl Integrator for Rk4 {
+    #[inline]
+    fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &mut StateVector, dt: f64) {
+        let k1 = sys.derivative(t, y);
+        let k2 = sys.derivative(t + 0.5 * dt, &(*y + k1 * (0.5 * dt)));
+        let k3 = sys.derivative(t + 0.5 * dt, &(*y + k2 * (0.5 * dt)));
+        let k4 = sys.derivative(t + dt, &(*y + k3 * dt));
+        *y += (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0);
+        finish(sys, y);
+    }
+
+    fn name(&self) -> &'static str {
+        "rk4"
+    }
+}
+
+/// Semi-implicit (symplectic) Euler: velocities first, then position and attitude with
+/// the new velocities; the attitude advances by the exact exponential map of the new
+/// angular velocity. First order, one force evaluation per step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SemiImplicitEuler;
+
+impl Integrator for SemiImplicitEuler {
+    #[inline]
+    fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &mut StateVector, dt: f64) {
+        let d = sys.derivative(t, y);
+        for i in 7..13 {
+            y[i] += dt * d[i];
+        }
+        let v = Vec3::new(y[7], y[8], y[9]);
+        let w = Vec3::new(y[10], y[11], y[12]);
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(y[3], y[4], y[5], y[6]));
+        let dx = q * v;
+        let q1 = q * UnitQuaternion::from_scaled_axis(w * dt);
+        for i in 0..3 {
+            y[i] += dt * dx[i];
+        }
+        let c = q1.quaternion();
+        y[3] = c.w;
+        y[4] = c.i;
+        y[5] = c.j;
+        y[6] = c.k;
+        finish(sys, y);
+    }
+
+    fn name(&self) -> &'static str {
+        "euler"
+    }
+}
+
+#[inline]
+fn finish<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
+    if sys.planar() {
+        // Hold heave, roll and pitch: z, the quaternion's x/y parts, w, p, q.
+        y[2] = 0.0;
+        y[4] = 0.0;
+        y[5] = 0.0;
+        y[9] = 0.0;
+        y[10] = 0.0;
+        y[11] = 0.0;
+    }
+    let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
+    if n > 0.0 && n.is_finite() {
+        for i in 3..7 {
+            y[i] /= n;
+        }
+    }
+}
+
+/// The integrators selectable by name (CLI `--integrator`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum IntegratorKind {
+    /// [`Rk4`].
+    #[default]
+    Rk4,
+    /// [`SemiImplicitEuler`].
+    Euler,
+}
+
+/// Bounds beyond which a state is said to have diverged.
+const MAX_SPEED_M_S: f64 = 100.0;
+const MAX_RATE_RAD_S: f64 = 1.0e3;
+const NAMES: [&str; 13] = [
+    "x position", "y position", "z position", "quaternion w", "quaternion x", "quaternion y", "quaternion z",
+    "surge velocity u", "sway velocity v", "heave velocity w", "roll rate p", "pitch rate q", "yaw rate r",
+];
+
+/// Checks a state for divergence: any non-finite entry, a speed beyond 100 m/s or a rate
+/// beyond 1000 rad/s.
+pub(crate) fn check(t: f64, y: &StateVector) -> Result<(), DynamicsError> {
+    for (i, v) in y.iter().enumerate() {
+        let bound = match i {
+            7..=9 => MAX_SPEED_M_S,
+            10..=12 => MAX_RATE_RAD_S,
+            _ => f64::INFINITY,
+        };
+        if !v.is_finite() {
+            return Err(DynamicsError::Diverged { time_s: t, variable: NAMES[i], value: *v, reason: "not finite".into() });
+        }
+        if v.abs() > bound {
+            return Err(DynamicsError::Diverged {
+                time_s: t,
+                variable: NAMES[i],
+                value: *v,
+                reason: format!("beyond the bound {bound}"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Integrates from `t0` for `steps` fixed steps of `dt`, calling `observe(step, t, y)`
+/// after the initial state (step 0) and after every step. Stops with
+/// [`DynamicsError::Diverged`] at the first non-finite or runaway state.
+pub fn integrate<S, I, F>(
+    sys: &mut S,
+    integrator: &mut I,
+    y: &mut StateVector,
+    t0: f64,
+    dt: f64,
+    steps: usize,
+    mut observe: F,
+) -> Result<(), DynamicsError>
+where
+    S: OdeSystem + ?Sized,
+    I: Integrator + ?Sized,
+    F: FnMut(usize, f64, &StateVector),
+{
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(DynamicsError::InvalidValue {
+            key: "dt".into(),
+            value: format!("{dt}"),
+            reason: "the time step must be finite and positive".into(),
+        });
+    }
+    check(t0, y)?;
+    observe(0, t0, y);
+    for n in 1..=steps {
+        let t = t0 + (n - 1) as f64 * dt;
+        integrator.step(sys, t, y, dt);
+        let t1 = t0 + n as f64 * dt;
+        check(t1, y)?;
+        observe(n, t1, y);
+    }
+    Ok(())
+}

@@ -1,0 +1,107 @@
+use nalgebra::Quaternion;
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, Wrench};
+use tursiops_robot::{JointMotion, JointTrajectory, Kinematics, Robot, Vec3};
+
+use crate::body::BodyDynamics;
+use crate::integrators::OdeSystem;
+use crate::state::{State, StateVector};
+
+/// A robot swimming under a force model while its joints follow a gait: the right-hand
+/// side the integrators advance. Fins and head follow the gait kinematically (their
+/// inertia is lumped into the rigid body, as in the paper).
+pub struct Simulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> {
+    robot: &'a Robot,
+    model: &'a M,
+    gait: &'a G,
+    dynamics: BodyDynamics,
+    motions: Vec<JointMotion>,
+    kinematics: Kinematics,
+}
+
+impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G> {
+    /// Assembles the right-hand side; allocates its buffers once, here.
+    #[must_use]
+    pub fn new(robot: &'a Robot, model: &'a M, gait: &'a G, dynamics: BodyDynamics) -> Self {
+        Simulator {
+            robot,
+            model,
+            gait,
+            dynamics,
+            motions: vec![JointMotion::default(); robot.joints().len()],
+            kinematics: Kinematics::new(robot),
+        }
+    }
+
+    /// The equations of motion.
+    #[must_use]
+    pub fn dynamics(&self) -> &BodyDynamics {
+        &self.dynamics
+    }
+
+    /// The robot.
+    #[must_use]
+    pub fn robot(&self) -> &Robot {
+        self.robot
+    }
+
+    /// Updates the joint motions and kinematics for time `t` and returns the wrench on a
+    /// body in `state`.
+    pub fn wrench(&mut self, t: f64, state: &State) -> Wrench {
+        self.gait.sample(t, &mut self.motions);
+        self.kinematics.update(self.robot, &self.motions);
+        let body = BodyState {
+            linear_velocity_m_s: state.linear_velocity(),
+            angular_velocity_rad_s: state.angular_velocity(),
+            attitude: state.attitude(),
+        };
+        self.model.wrench(&ForceInput {
+            robot: self.robot,
+            kinematics: &self.kinematics,
+            body: &body,
+            time_s: t,
+        })
+    }
+
+    /// The joint motions of the last evaluation.
+    #[must_use]
+    pub fn motions(&self) -> &[JointMotion] {
+        &self.motions
+    }
+}
+
+impl<M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> OdeSystem for Simulator<'_, M, G> {
+    #[inline]
+    fn derivative(&mut self, t: f64, y: &StateVector) -> StateVector {
+        let state = State(*y);
+        let wrench = self.wrench(t, &state);
+        kirchhoff_derivative(&self.dynamics, &state, &wrench)
+    }
+
+    fn planar(&self) -> bool {
+        self.dynamics.options().planar
+    }
+}
+
+/// The state derivative of a body under `wrench`: accelerations from the Kirchhoff
+/// equations, `dx/dt = R v`, `dq/dt = q (0, omega) / 2`.
+#[inline]
+#[must_use]
+pub fn kirchhoff_derivative(dynamics: &BodyDynamics, state: &State, wrench: &Wrench) -> StateVector {
+    let y = &state.0;
+    let v = state.linear_velocity();
+    let w = state.angular_velocity();
+    let q = Quaternion::new(y[3], y[4], y[5], y[6]);
+    let (dv, dw) = dynamics.accelerations(&v, &w, wrench);
+    let att = state.attitude();
+    let dx: Vec3 = att * v;
+    let dq = q * Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
+    let mut d = StateVector::zeros();
+    d.fixed_rows_mut::<3>(0).copy_from(&dx);
+    d[3] = dq.w;
+    d[4] = dq.i;
+    d[5] = dq.j;
+    d[6] = dq.k;
+    d.fixed_rows_mut::<3>(7).copy_from(&dv);
+    d.fixed_rows_mut::<3>(10).copy_from(&dw);
+    d
+}

@@ -1,0 +1,39 @@
+/// Errors of gait parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GaitError {
+    /// A parameter is NaN, infinite or out of its range.
+    #[error("gait parameter `{key}` = {value}: {reason}")]
+    InvalidValue {
+        /// The parameter.
+        key: String,
+        /// Its value (in the unit the user gave, see the key).
+        value: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// A commanded angle lies beyond the URDF joint limit.
+    #[error("joint `{joint}`: {what} of {value_deg:.3} deg is beyond the joint limit [{lower_deg:.3}, {upper_deg:.3}] deg")]
+    BeyondLimit {
+        /// The joint.
+        joint: String,
+        /// What was commanded ("head offset", "flap amplitude + bias").
+        what: String,
+        /// The commanded extreme, deg.
+        value_deg: f64,
+        /// Lower limit, deg.
+        lower_deg: f64,
+        /// Upper limit, deg.
+        upper_deg: f64,
+    },
+    /// The pattern needs a joint the robot does not have.
+    #[error("pattern {pattern} needs joint `{joint}`, which robot `{robot}` does not have")]
+    MissingJoint {
+        /// The pattern.
+        pattern: String,
+        /// The joint name looked for.
+        joint: String,
+        /// The robot.
+        robot: String,
+    },
+}

@@ -1,0 +1,432 @@
+//! The turning patterns of the paper (Section II.B) as joint trajectories.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::str::FromStr;
+
+use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
+
+use crate::error::GaitError;
+
+/// The paper's turning patterns, plus straight swimming.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Pattern {
+    /// Caudal beat only, fins level and still, head straight.
+    Straight,
+    /// Pattern I, flapping-wing: the flap joints sweep the fins front and back, the swing
+    /// joints stay still.
+    Flapping,
+    /// Pattern II, swinging-wing: the swing joints feather the fins differentially, the
+    /// flap joints stay still.
+    Swinging,
+    /// Pattern III, head offset: fins still and level, head yawed to a fixed offset.
+    HeadOffset,
+    /// Pattern IV: head offset and flapping pectoral fins together.
+    HeadAndFins,
+}
+
+impl Pattern {
+    /// The paper's label: "straight", "I", "II", "III", "IV".
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Pattern::Straight => "straight",
+            Pattern::Flapping => "I",
+            Pattern::Swinging => "II",
+            Pattern::HeadOffset => "III",
+            Pattern::HeadAndFins => "IV",
+        }
+    }
+
+    /// Whether the pectoral fins oscillate in this pattern.
+    #[must_use]
+    pub fn uses_fins(self) -> bool {
+        matches!(self, Pattern::Flapping | Pattern::Swinging | Pattern::HeadAndFins)
+    }
+
+    /// Whether the head is offset in this pattern.
+    #[must_use]
+    pub fn uses_head(self) -> bool {
+        matches!(self, Pattern::HeadOffset | Pattern::HeadAndFins)
+    }
+}
+
+impl std::fmt::Display for Pattern {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+impl FromStr for Pattern {
+    type Err = GaitError;
+    fn from_str(s: &str) -> Result<Pattern, GaitError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "straight" | "s" => Ok(Pattern::Straight),
+            "i" | "1" | "flapping" => Ok(Pattern::Flapping),
+            "ii" | "2" | "swinging" => Ok(Pattern::Swinging),
+            "iii" | "3" | "head" | "head-offset" => Ok(Pattern::HeadOffset),
+            "iv" | "4" | "head-and-fins" => Ok(Pattern::HeadAndFins),
+            _ => Err(GaitError::InvalidValue {
+                key: "pattern".into(),
+                value: s.to_string(),
+                reason: "expected one of straight, I, II, III, IV".into(),
+            }),
+        }
+    }
+}
+
+/// Turn direction. A right turn is the mirror image of a left turn through the body's
+/// x-z plane: head offset negated, left and right fins exchanged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Direction {
+    /// Counter-clockwise seen from above (positive yaw rate).
+    #[default]
+    Left,
+    /// Clockwise seen from above.
+    Right,
+}
+
+impl FromStr for Direction {
+    type Err = GaitError;
+    fn from_str(s: &str) -> Result<Direction, GaitError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "left" | "l" => Ok(Direction::Left),
+            "right" | "r" => Ok(Direction::Right),
+            _ => Err(GaitError::InvalidValue {
+                key: "direction".into(),
+                value: s.to_string(),
+                reason: "expected left or right".into(),
+            }),
+        }
+    }
+}
+
+/// Parameters of a [`PatternGait`]. Angles in rad, frequencies in Hz, times in s.
+///
+/// Defaults marked *calibrated* are not given by the paper (see `docs/MODEL.md`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitParams {
+    /// Which pattern.
+    pub pattern: Pattern,
+    /// Turn direction of the fin asymmetry; `Right` mirrors the whole gait.
+    pub direction: Direction,
+    /// Caudal beat frequency, Hz. Default 1.5 (calibrated).
+    pub caudal_frequency_hz: f64,
+    /// Caudal beat amplitude, rad. Default 0.35 (20 deg, calibrated).
+    pub caudal_amplitude_rad: f64,
+    /// Pectoral fin frequency, Hz (the paper's swept parameter). Default 1.0.
+    pub pectoral_frequency_hz: f64,
+    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 0.5 (calibrated).
+    pub flap_amplitude_rad: f64,
+    /// Swing amplitude of the inner fin (Pattern II), rad. Default 0.5 (calibrated).
+    pub swing_amplitude_rad: f64,
+    /// Outer-fin amplitude as a fraction of the inner fin's. 0 moves the inner fin alone
+    /// (the paper's "swing of the unilateral pectoral fin"); 1 is symmetric, which gives
+    /// no mean yaw moment. Default 0.
+    pub outer_amplitude_ratio: f64,
+    /// Phase of the outer fin behind the inner fin, rad. Default pi.
+    pub pectoral_phase_rad: f64,
+    /// Constant swing (feathering) angle of the inner fin in the fin patterns, rad.
+    /// Default 0.
+    pub swing_bias_rad: f64,
+    /// Head yaw offset, rad, positive to the left (Patterns III, IV). Default 0.
+    pub head_offset_rad: f64,
+    /// Duration of the smooth ramp-in of every amplitude and offset, s. Default 2.
+    pub ramp_s: f64,
+}
+
+impl Default for GaitParams {
+    fn default() -> Self {
+        GaitParams {
+            pattern: Pattern::Straight,
+            direction: Direction::Left,
+            caudal_frequency_hz: 1.5,
+            caudal_amplitude_rad: 0.35,
+            pectoral_frequency_hz: 1.0,
+            flap_amplitude_rad: 0.5,
+            swing_amplitude_rad: 0.5,
+            outer_amplitude_ratio: 0.0,
+            pectoral_phase_rad: PI,
+            swing_bias_rad: 0.0,
+            head_offset_rad: 0.0,
+            ramp_s: 2.0,
+        }
+    }
+}
+
+/// Names of the joints a [`PatternGait`] drives; a robot without some of them can still
+/// run the patterns that do not need them.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct JointNames {
+    /// Caudal beat joint.
+    pub caudal: String,
+    /// Head yaw joint.
+    pub head_yaw: String,
+    /// Left and right swing joints.
+    pub swing: [String; 2],
+    /// Left and right flap joints.
+    pub flap: [String; 2],
+}
+
+impl Default for JointNames {
+    fn default() -> Self {
+        JointNames {
+            caudal: "caudal".into(),
+            head_yaw: "head_yaw".into(),
+            swing: ["pectoral_left_swing".into(), "pectoral_right_swing".into()],
+            flap: ["pectoral_left_flap".into(), "pectoral_right_flap".into()],
+        }
+    }
+}
+
+/// A gait of the paper's patterns on a concrete robot, with joint handles resolved.
+#[derive(Clone, Debug)]
+pub struct PatternGait {
+    params: GaitParams,
+    caudal: Option<JointId>,
+    head_yaw: Option<JointId>,
+    /// [inner, outer] swing and flap joints for the chosen direction.
+    swing: [Option<JointId>; 2],
+    flap: [Option<JointId>; 2],
+    /// +1 for a left turn, -1 for a right turn (sign of the head offset).
+    mirror: f64,
+    period_s: f64,
+}
+
+/// The smallest period over which oscillations of all `frequencies_hz` repeat, s: the
+/// reciprocal of their greatest common divisor at 1 mHz resolution, or the longest single
+/// period where that would exceed ten of them.
+#[must_use]
+pub fn common_period_s(frequencies_hz: &[f64]) -> f64 {
+    fn gcd(a: u64, b: u64) -> u64 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    let active: Vec<f64> = frequencies_hz.iter().copied().filter(|f| f.is_finite() && *f > 0.0).collect();
+    let Some(longest) = active.iter().map(|f| 1.0 / f).reduce(f64::max) else {
+        return 1.0;
+    };
+    let exact = active.iter().all(|f| ((f * 1000.0).round() - f * 1000.0).abs() < 1e-9);
+    if exact {
+        let g = active.iter().map(|f| (f * 1000.0).round() as u64).fold(0, gcd);
+        if g > 0 {
+            let p = 1000.0 / g as f64;
+            if p <= 10.0 * longest {
+                return p;
+            }
+        }
+    }
+    longest
+}
+
+/// Quintic smootherstep ramp and its time derivative: 0 at `t <= 0`, 1 at `t >= T`,
+/// with zero first and second derivatives at both ends.
+#[inline]
+fn ramp(t: f64, duration: f64) -> (f64, f64) {
+    if duration <= 0.0 || t >= duration {
+        return (1.0, 0.0);
+    }
+    if t <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let x = t / duration;
+    let s = x * x * x * (x * (6.0 * x - 15.0) + 10.0);
+    let ds = 30.0 * x * x * (1.0 - x) * (1.0 - x) / duration;
+    (s, ds)
+}
+
+/// Time since the last reversal of `sin(phase)`'s rate (its extrema at pi/2 + k pi).
+#[inline]
+fn stroke_time(phase: f64, omega: f64) -> f64 {
+    (phase - FRAC_PI_2).rem_euclid(PI) / omega
+}
+
+#[inline]
+fn oscillation(t: f64, s: f64, ds: f64, amplitude: f64, bias: f64, freq: f64, phase0: f64) -> JointMotion {
+    let omega = TAU * freq;
+    let phase = omega * t + phase0;
+    let (sin, cos) = phase.sin_cos();
+    JointMotion {
+        angle_rad: s * (amplitude * sin + bias),
+        rate_rad_s: ds * (amplitude * sin + bias) + s * amplitude * omega * cos,
+        stroke_time_s: if amplitude > 0.0 { stroke_time(phase, omega) } else { f64::INFINITY },
+    }
+}
+
+fn check_finite(key: &str, v: f64) -> Result<f64, GaitError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(GaitError::InvalidValue { key: key.into(), value: format!("{v}"), reason: "must be finite".into() })
+    }
+}
+
+fn check_positive(key: &str, v: f64, max: f64) -> Result<f64, GaitError> {
+    if v.is_finite() && v > 0.0 && v <= max {
+        Ok(v)
+    } else {
+        Err(GaitError::InvalidValue {
+            key: key.into(),
+            value: format!("{v}"),
+            reason: format!("must be positive and at most {max}"),
+        })
+    }
+}
+
+fn check_non_negative(key: &str, v: f64) -> Result<f64, GaitError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(GaitError::InvalidValue { key: key.into(), value: format!("{v}"), reason: "must be finite and not negative".into() })
+    }
+}
+
+impl PatternGait {
+    /// Resolves the default joint names (the dolphin's) on `robot` and validates `params`
+    /// against its joint limits.
+    pub fn new(robot: &Robot, params: GaitParams) -> Result<PatternGait, GaitError> {
+        PatternGait::with_joints(robot, params, &JointNames::default())
+    }
+
+    /// As [`PatternGait::new`] with explicit joint names.
+    pub fn with_joints(robot: &Robot, params: GaitParams, names: &JointNames) -> Result<PatternGait, GaitError> {
+        let p = params;
+        check_positive("caudal_frequency_hz", p.caudal_frequency_hz, 20.0)?;
+        check_non_negative("caudal_amplitude_rad", p.caudal_amplitude_rad)?;
+        check_non_negative("flap_amplitude_rad", p.flap_amplitude_rad)?;
+        check_non_negative("swing_amplitude_rad", p.swing_amplitude_rad)?;
+        check_non_negative("outer_amplitude_ratio", p.outer_amplitude_ratio)?;
+        check_non_negative("ramp_s", p.ramp_s)?;
+        check_finite("pectoral_phase_rad", p.pectoral_phase_rad)?;
+        check_finite("swing_bias_rad", p.swing_bias_rad)?;
+        check_finite("head_offset_rad", p.head_offset_rad)?;
+        if p.pattern.uses_fins() {
+            check_positive("pectoral_frequency_hz", p.pectoral_frequency_hz, 10.0)?;
+        }
+        let find = |name: &str| robot.joints().iter().position(|j| j.name == name).map(JointId);
+        let need = |id: Option<JointId>, name: &str| {
+            id.ok_or_else(|| GaitError::MissingJoint {
+                pattern: p.pattern.to_string(),
+                joint: name.to_string(),
+                robot: robot.name().to_string(),
+            })
+        };
+        let caudal = find(&names.caudal);
+        let head_yaw = find(&names.head_yaw);
+        let left_right_swing = [find(&names.swing[0]), find(&names.swing[1])];
+        let left_right_flap = [find(&names.flap[0]), find(&names.flap[1])];
+        let mirror = match p.direction {
+            Direction::Left => 1.0,
+            Direction::Right => -1.0,
+        };
+        let (inner, outer) = match p.direction {
+            Direction::Left => (0, 1),
+            Direction::Right => (1, 0),
+        };
+        let swing = [left_right_swing[inner], left_right_swing[outer]];
+        let flap = [left_right_flap[inner], left_right_flap[outer]];
+        let limit_check = |id: JointId, what: &str, lo_val: f64, hi_val: f64| -> Result<(), GaitError> {
+            let joint = &robot.joints()[id.0];
+            if let Some((lo, hi)) = joint.limits_rad() {
+                for v in [lo_val, hi_val] {
+                    if v < lo - 1e-12 || v > hi + 1e-12 {
+                        return Err(GaitError::BeyondLimit {
+                            joint: joint.name.clone(),
+                            what: what.into(),
+                            value_deg: v.to_degrees(),
+                            lower_deg: lo.to_degrees(),
+                            upper_deg: hi.to_degrees(),
+                        });
+                    }
+                }
+            }
+            Ok(())
+        };
+        let c = need(caudal, &names.caudal)?;
+        limit_check(c, "caudal amplitude", -p.caudal_amplitude_rad, p.caudal_amplitude_rad)?;
+        if p.pattern.uses_head() {
+            let h = need(head_yaw, &names.head_yaw)?;
+            let off = mirror * p.head_offset_rad;
+            limit_check(h, "head offset", off, off)?;
+        }
+        match p.pattern {
+            Pattern::Flapping | Pattern::HeadAndFins => {
+                for (k, id) in flap.iter().enumerate() {
+                    let name = &names.flap[if k == 0 { inner } else { outer }];
+                    let a = p.flap_amplitude_rad * if k == 0 { 1.0 } else { p.outer_amplitude_ratio };
+                    limit_check(need(*id, name)?, "flap amplitude", -a, a)?;
+                }
+                if p.swing_bias_rad != 0.0 {
+                    let name = &names.swing[inner];
+                    limit_check(need(swing[0], name)?, "swing bias", p.swing_bias_rad, p.swing_bias_rad)?;
+                }
+            }
+            Pattern::Swinging => {
+                for (k, id) in swing.iter().enumerate() {
+                    let name = &names.swing[if k == 0 { inner } else { outer }];
+                    let (a, b) = if k == 0 { (p.swing_amplitude_rad, p.swing_bias_rad) } else { (p.swing_amplitude_rad * p.outer_amplitude_ratio, 0.0) };
+                    limit_check(need(*id, name)?, "swing amplitude + bias", b - a, b + a)?;
+                }
+            }
+            _ => {}
+        }
+        let period_s = if p.pattern.uses_fins() {
+            common_period_s(&[p.caudal_frequency_hz, p.pectoral_frequency_hz])
+        } else {
+            1.0 / p.caudal_frequency_hz
+        };
+        Ok(PatternGait { params: p, caudal, head_yaw, swing, flap, mirror, period_s })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &GaitParams {
+        &self.params
+    }
+}
+
+impl JointTrajectory for PatternGait {
+    #[inline]
+    fn sample(&self, t: f64, out: &mut [JointMotion]) {
+        for m in out.iter_mut() {
+            *m = JointMotion::default();
+        }
+        let p = &self.params;
+        let (s, ds) = ramp(t, p.ramp_s);
+        let mut set = |id: Option<JointId>, m: JointMotion| {
+            if let Some(slot) = id.and_then(|id| out.get_mut(id.0)) {
+                *slot = m;
+            }
+        };
+        set(self.caudal, oscillation(t, s, ds, p.caudal_amplitude_rad, 0.0, p.caudal_frequency_hz, 0.0));
+        if p.pattern.uses_head() {
+            let h = self.mirror * p.head_offset_rad;
+            set(
+                self.head_yaw,
+                JointMotion {
+                    angle_rad: s * h,
+                    rate_rad_s: ds * h,
+                    stroke_time_s: if ds != 0.0 { t } else { f64::INFINITY },
+                },
+            );
+        }
+        let f = p.pectoral_frequency_hz;
+        let ratio = p.outer_amplitude_ratio;
+        match p.pattern {
+            Pattern::Flapping | Pattern::HeadAndFins => {
+                set(self.flap[0], oscillation(t, s, ds, p.flap_amplitude_rad, 0.0, f, 0.0));
+                set(self.flap[1], oscillation(t, s, ds, ratio * p.flap_amplitude_rad, 0.0, f, -p.pectoral_phase_rad));
+                if p.swing_bias_rad != 0.0 {
+                    set(self.swing[0], oscillation(t, s, ds, 0.0, p.swing_bias_rad, f, 0.0));
+                }
+            }
+            Pattern::Swinging => {
+                set(self.swing[0], oscillation(t, s, ds, p.swing_amplitude_rad, p.swing_bias_rad, f, 0.0));
+                set(self.swing[1], oscillation(t, s, ds, ratio * p.swing_amplitude_rad, 0.0, f, -p.pectoral_phase_rad));
+            }
+            Pattern::Straight | Pattern::HeadOffset => {}
+        }
+    }
+
+    fn period_s(&self) -> f64 {
+        self.period_s
+    }
+}

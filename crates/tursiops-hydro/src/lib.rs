@@ -1,0 +1,41 @@
+//! Hydrodynamic force models for tursiops.
+//!
+//! A [`ForceModel`] maps the body's velocity and every fin's body-frame kinematics to the
+//! hydrodynamic (and hydrostatic) wrench about the centre of mass, in the body frame.
+//! Models compose by summation ([`Composite`]) and are selected from TOML files
+//! ([`ModelSpec`]). Added mass is not a force model: it belongs to the dynamics' mass
+//! matrix.
+//!
+//! ```
+//! use tursiops_hydro::{ForceInput, ForceModel, ModelSpec, BodyState};
+//! use tursiops_robot::{Kinematics, Robot};
+//! let robot = Robot::dolphin()?;
+//! let model = ModelSpec::paper()?.build(&robot)?;
+//! let kin = Kinematics::new(&robot);
+//! let still = BodyState::default();
+//! let w = model.wrench(&ForceInput { robot: &robot, kinematics: &kin, body: &still, time_s: 0.0 });
+//! // Neutrally buoyant with the centre of buoyancy above the centre of mass: at rest and
+//! // level, nothing acts.
+//! assert!(w.force.norm() < 1e-9 && w.torque.norm() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod error;
+mod hydrostatics;
+mod model;
+mod quasi_steady;
+mod spec;
+
+pub use error::HydroError;
+pub use hydrostatics::Hydrostatics;
+pub use model::{BodyState, Composite, ForceInput, ForceModel, Wrench};
+pub use quasi_steady::{
+    HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime, drag_coefficient,
+    wagner_factor,
+};
+pub use spec::{ComponentSpec, ModelSpec};
+
+/// The paper's quasi-steady model file, compiled in (`models/paper-quasi-steady.toml`).
+pub const PAPER_MODEL: &str = include_str!("../../../models/paper-quasi-steady.toml");
+
+pub use tursiops_robot::Vec3;

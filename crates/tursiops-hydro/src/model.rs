@@ -1,0 +1,196 @@
+use nalgebra::UnitQuaternion;
+use tursiops_robot::{Kinematics, Robot, Vec3};
+
+/// A force and a torque about the centre of mass, both in the body frame (N, N m).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wrench {
+    /// Force, N.
+    pub force: Vec3,
+    /// Torque about the centre of mass, N m.
+    pub torque: Vec3,
+}
+
+impl Wrench {
+    /// The zero wrench.
+    #[must_use]
+    pub fn zero() -> Wrench {
+        Wrench::default()
+    }
+
+    /// A force `f` acting at the point `r` (body frame): torque `r x f` (eqs. 17, 26, 29).
+    #[inline]
+    #[must_use]
+    pub fn at_point(f: Vec3, r: Vec3) -> Wrench {
+        Wrench {
+            force: f,
+            torque: r.cross(&f),
+        }
+    }
+
+    /// Whether every component is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.force.iter().chain(self.torque.iter()).all(|v| v.is_finite())
+    }
+}
+
+impl std::ops::Add for Wrench {
+    type Output = Wrench;
+    #[inline]
+    fn add(self, o: Wrench) -> Wrench {
+        Wrench {
+            force: self.force + o.force,
+            torque: self.torque + o.torque,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Wrench {
+    #[inline]
+    fn add_assign(&mut self, o: Wrench) {
+        self.force += o.force;
+        self.torque += o.torque;
+    }
+}
+
+/// The body's motion at one instant: velocities in the body frame, attitude body-to-world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState {
+    /// Linear velocity of the centre of mass in the body frame, m/s.
+    pub linear_velocity_m_s: Vec3,
+    /// Angular velocity in the body frame, rad/s.
+    pub angular_velocity_rad_s: Vec3,
+    /// Attitude, rotating body-frame vectors into the world frame.
+    pub attitude: UnitQuaternion<f64>,
+}
+
+impl Default for BodyState {
+    fn default() -> Self {
+        BodyState {
+            linear_velocity_m_s: Vec3::zeros(),
+            angular_velocity_rad_s: Vec3::zeros(),
+            attitude: UnitQuaternion::identity(),
+        }
+    }
+}
+
+impl BodyState {
+    /// Velocity through the (still) fluid of a point at `r` that moves at `v_rel` relative
+    /// to the body: the paper's eq. 1, `V_i = V + omega x r_i + v_0^i`.
+    #[inline]
+    #[must_use]
+    pub fn point_velocity(&self, r: &Vec3, v_rel: &Vec3) -> Vec3 {
+        self.linear_velocity_m_s + self.angular_velocity_rad_s.cross(r) + v_rel
+    }
+}
+
+/// Everything a force model may look at.
+#[derive(Clone, Copy, Debug)]
+pub struct ForceInput<'a> {
+    /// The robot description (areas, chords, fluid).
+    pub robot: &'a Robot,
+    /// Body-frame kinematics of every fin and the head.
+    pub kinematics: &'a Kinematics,
+    /// The body's motion.
+    pub body: &'a BodyState,
+    /// Simulation time, s.
+    pub time_s: f64,
+}
+
+/// A hydrodynamic theory: the body-frame wrench about the centre of mass.
+///
+/// Implementations must be pure functions of the input, allocation-free in
+/// [`wrench`](ForceModel::wrench), and finite for every finite input.
+pub trait ForceModel: Send + Sync {
+    /// The total wrench.
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench;
+
+    /// Calls `sink` once per named component (caudal lift, body drag, ...); the components
+    /// add up to [`wrench`](ForceModel::wrench). The default reports one component, the
+    /// total, under the model's name.
+    fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
+        sink(self.name(), self.wrench(input));
+    }
+
+    /// A short name for tables and breakdowns.
+    fn name(&self) -> &str;
+}
+
+impl<T: ForceModel + ?Sized> ForceModel for Box<T> {
+    #[inline]
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+        (**self).wrench(input)
+    }
+    fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
+        (**self).for_each_component(input, sink);
+    }
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+impl<T: ForceModel + ?Sized> ForceModel for &T {
+    #[inline]
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+        (**self).wrench(input)
+    }
+    fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
+        (**self).for_each_component(input, sink);
+    }
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+/// The model with no forces at all (a coasting Kirchhoff body): `--model none`.
+impl ForceModel for () {
+    fn wrench(&self, _: &ForceInput<'_>) -> Wrench {
+        Wrench::zero()
+    }
+    fn for_each_component(&self, _: &ForceInput<'_>, _: &mut dyn FnMut(&str, Wrench)) {}
+    fn name(&self) -> &str {
+        "none"
+    }
+}
+
+/// The sum of several models: how theories and extra terms compose.
+pub struct Composite {
+    name: String,
+    parts: Vec<Box<dyn ForceModel>>,
+}
+
+impl Composite {
+    /// A sum of `parts`, named `name`.
+    #[must_use]
+    pub fn new(name: impl Into<String>, parts: Vec<Box<dyn ForceModel>>) -> Composite {
+        Composite {
+            name: name.into(),
+            parts,
+        }
+    }
+
+    /// The summed models.
+    #[must_use]
+    pub fn parts(&self) -> &[Box<dyn ForceModel>] {
+        &self.parts
+    }
+}
+
+impl ForceModel for Composite {
+    #[inline]
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+        let mut w = Wrench::zero();
+        for p in &self.parts {
+            w += p.wrench(input);
+        }
+        w
+    }
+    fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
+        for p in &self.parts {
+            p.for_each_component(input, sink);
+        }
+    }
+    fn name(&self) -> &str {
+        &self.name
+    }
+}

@@ -1,0 +1,285 @@
+//! The quasi-steady hydrofoil model of the source paper (Section III.B, eqs. 5-33), with
+//! the errata of `docs/MODEL.md` decided. Every fin is a flat plate at its centroid, the
+//! head and the body are bluff bodies; forces act at the element centroids and their
+//! moments are `r x F` about the centre of mass (eqs. 17, 26, 29).
+
+use tursiops_robot::{ElementKinematics, Side, Surface, SurfaceRole, Vec3};
+
+use crate::model::{ForceInput, ForceModel, Wrench};
+
+/// How the lift coefficient depends on the angle of attack.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LiftLaw {
+    /// Thin finite wing (default): `L = 1/2 rho C_L S |V|^2`,
+    /// `C_L = 2 pi sin(alpha) AR / (AR + 2)` (Helmbold's low-aspect-ratio correction of
+    /// the thin-aerofoil slope), times the Wagner factor on pectoral fins (eq. 20).
+    #[default]
+    ThinWing,
+    /// Flat plate with normal-force stall: `C_L = 2 pi sin(alpha) cos(alpha)`, which
+    /// vanishes smoothly at 90 degrees.
+    FlatPlate,
+    /// The paper's literal eq. 5 for the caudal fin, `2 pi rho C_l L_t S |V|^2 sin(alpha)`
+    /// with `C_l` the chord and `L_t` the aspect ratio (not dimensionally a force; kept to
+    /// reproduce the paper); pectoral fins keep eqs. 18/20.
+    PaperEq5,
+}
+
+/// Which velocity the lift sees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LiftInflow {
+    /// The chordwise inflow: the fin's velocity with its spanwise part removed (default).
+    /// Lift is perpendicular to it, in the plane of the normal and the inflow.
+    #[default]
+    Chordwise,
+    /// The paper's eqs. 11-14 literally: the full velocity. A fin moving sideways then
+    /// gets lift along its own motion (negative yaw damping).
+    Full,
+}
+
+/// The caudal fin's pressure term, eqs. 15-16.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PressureLaw {
+    /// `F_p = -1/2 rho S |V| (V . n) n` (default): eq. 15 with `sgn(-cos<n,V>)` replaced by
+    /// `-cos<n,V>`, so the force is continuous and vanishes for in-plane motion.
+    #[default]
+    Cosine,
+    /// Eq. 15 literally: `1/2 rho |V|^2 S sgn(-cos<n,V>) n`.
+    Sign,
+    /// No pressure term.
+    Off,
+}
+
+/// Time variable of the Wagner-type factor of eq. 20.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WagnerTime {
+    /// `s = 2 |V| t / c`, chords in semichords travelled since the stroke began (Jones's
+    /// approximation of Wagner's function, for which the coefficients of eq. 20 were made).
+    #[default]
+    Semichords,
+    /// The paper's literal `|V| t` (m).
+    Paper,
+    /// No unsteady factor.
+    Off,
+}
+
+/// Which velocity the head drag sees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum HeadVelocity {
+    /// The head centroid's own velocity, eq. 1 applied to the head (default), which makes
+    /// the head damp yaw like every other element.
+    #[default]
+    Local,
+    /// The body's velocity `V`, as eq. 27 is written.
+    Body,
+}
+
+/// The paper's quasi-steady hydrofoil model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuasiSteady {
+    /// Lift law (eq. 5 / 18, 20).
+    pub lift_law: LiftLaw,
+    /// Lift inflow (eqs. 11-14).
+    pub lift_inflow: LiftInflow,
+    /// Caudal pressure term (eqs. 15-16).
+    pub pressure_law: PressureLaw,
+    /// Unsteady factor time (eq. 20).
+    pub wagner_time: WagnerTime,
+    /// Head drag velocity (eq. 27).
+    pub head_velocity: HeadVelocity,
+    /// Moment damping coefficients `K_D` of eq. 33 about x, y, z, N m s^2 (not given by
+    /// the paper; calibrated).
+    pub moment_damping_n_m_s2: Vec3,
+    /// Multiplier of the empirical drag law `C_D = 15.4 Re^-0.4` (eqs. 9, 23, 28, 32);
+    /// 1 reproduces the paper.
+    pub drag_scale: f64,
+}
+
+impl Default for QuasiSteady {
+    fn default() -> Self {
+        QuasiSteady {
+            lift_law: LiftLaw::default(),
+            lift_inflow: LiftInflow::default(),
+            pressure_law: PressureLaw::default(),
+            wagner_time: WagnerTime::default(),
+            head_velocity: HeadVelocity::default(),
+            moment_damping_n_m_s2: Vec3::new(0.05, 0.5, 0.5),
+            drag_scale: 1.0,
+        }
+    }
+}
+
+/// The empirical drag law of eqs. 9, 23, 28 and 32, `C_D = 15.4 Re^-0.4`, `Re = l V / nu`,
+/// folded into the drag magnitude so that it is finite everywhere:
+/// returns `1/2 rho C_D |V|^2 S / |V| = 1/2 rho S 15.4 (l/nu)^-0.4 |V|^0.6`, the factor that
+/// multiplies `-V` to give the drag vector. It is exactly 0 at `|V| = 0` (the force tends
+/// to zero while `C_D` diverges).
+#[inline]
+#[must_use]
+pub fn drag_coefficient(rho: f64, area: f64, length: f64, nu: f64, speed: f64) -> f64 {
+    if speed <= 0.0 {
+        return 0.0;
+    }
+    0.5 * rho * area * 15.4 * (length * speed / nu).powf(-0.4) * speed
+}
+
+/// The Wagner-type growth of lift after a stroke starts, eq. 20:
+/// `1 - 0.165 exp(-0.0455 s) - 0.335 exp(-0.3 s)` (0.5 at `s = 0`, tending to 1).
+#[inline]
+#[must_use]
+pub fn wagner_factor(s: f64) -> f64 {
+    if !s.is_finite() {
+        return 1.0;
+    }
+    let s = s.max(0.0);
+    1.0 - 0.165 * (-0.0455 * s).exp() - 0.335 * (-0.3 * s).exp()
+}
+
+/// Lift, drag and (caudal) pressure of one flat fin.
+struct FinForces {
+    lift: Vec3,
+    drag: Vec3,
+    pressure: Vec3,
+}
+
+impl QuasiSteady {
+    #[inline]
+    fn fin(&self, surface: &Surface, k: &ElementKinematics, v: Vec3, rho: f64, nu: f64) -> FinForces {
+        let speed = v.norm();
+        let s = surface.area_m2;
+        // Drag opposes the fin's velocity (eqs. 6, 10, 19, 25 corrected).
+        let drag = -drag_coefficient(rho, s, surface.reynolds_length_m, nu, speed) * self.drag_scale * v;
+        // Lift: perpendicular to the inflow, in the plane of n and the inflow, on the
+        // pressure side (eqs. 11-14 corrected).
+        let inflow = match self.lift_inflow {
+            LiftInflow::Chordwise => v - k.span * k.span.dot(&v),
+            LiftInflow::Full => v,
+        };
+        let u2 = inflow.norm_squared();
+        let mut lift = Vec3::zeros();
+        if u2 > 0.0 {
+            let u = u2.sqrt();
+            let uhat = inflow / u;
+            let cos_nv = k.normal.dot(&uhat);
+            // Angle of attack, eq. 7/21: alpha = |pi/2 - <n, V>|, so sin(alpha) = |cos<n,V>|.
+            let sin_a = cos_nv.abs().min(1.0);
+            let perp = k.normal - uhat * cos_nv;
+            let pn = perp.norm();
+            if pn > 1e-12 {
+                let dir = -cos_nv.signum() * perp / pn;
+                let wagner = if surface.role == SurfaceRole::Pectoral {
+                    match self.wagner_time {
+                        WagnerTime::Semichords => wagner_factor(2.0 * u * k.stroke_time_s / surface.chord_m),
+                        WagnerTime::Paper => wagner_factor(u * k.stroke_time_s),
+                        WagnerTime::Off => 1.0,
+                    }
+                } else {
+                    1.0
+                };
+                let ar = surface.aspect_ratio;
+                let tau = std::f64::consts::TAU;
+                let magnitude = match self.lift_law {
+                    LiftLaw::ThinWing => 0.5 * rho * s * u2 * tau * sin_a * ar / (ar + 2.0) * wagner,
+                    LiftLaw::FlatPlate => 0.5 * rho * s * u2 * tau * sin_a * pn * wagner,
+                    LiftLaw::PaperEq5 => {
+                        if surface.role == SurfaceRole::Caudal {
+                            tau * rho * surface.chord_m * ar * s * u2 * sin_a
+                        } else {
+                            0.5 * rho * s * u2 * tau * sin_a * wagner
+                        }
+                    }
+                };
+                lift = magnitude * dir;
+            }
+        }
+        // Pressure, eqs. 15-16, on the caudal fin only.
+        let pressure = if surface.role == SurfaceRole::Caudal {
+            let vn = k.normal.dot(&v);
+            match self.pressure_law {
+                PressureLaw::Cosine => -0.5 * rho * s * speed * vn * k.normal,
+                PressureLaw::Sign => {
+                    if vn == 0.0 {
+                        Vec3::zeros()
+                    } else {
+                        -0.5 * rho * s * speed * speed * vn.signum() * k.normal
+                    }
+                }
+                PressureLaw::Off => Vec3::zeros(),
+            }
+        } else {
+            Vec3::zeros()
+        };
+        FinForces { lift, drag, pressure }
+    }
+
+    /// Evaluates every component and hands it to `sink`; generic so that the total is
+    /// summed without dynamic dispatch.
+    #[inline]
+    fn evaluate(&self, input: &ForceInput<'_>, sink: &mut impl FnMut(&'static str, Wrench)) {
+        let robot = input.robot;
+        let rho = robot.fluid.density_kg_m3;
+        let nu = robot.fluid.kinematic_viscosity_m2_s;
+        let body = input.body;
+        for (surface, k) in robot.surfaces.iter().zip(&input.kinematics.surfaces) {
+            let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
+            let f = self.fin(surface, k, v, rho, nu);
+            let r = k.position_m;
+            let (lift, drag, pressure) = labels(surface);
+            sink(lift, Wrench::at_point(f.lift, r));
+            sink(drag, Wrench::at_point(f.drag, r));
+            if surface.role == SurfaceRole::Caudal && self.pressure_law != PressureLaw::Off {
+                sink(pressure, Wrench::at_point(f.pressure, r));
+            }
+        }
+        // Head drag and its moment, eqs. 27-30.
+        if let (Some(head), Some(k)) = (robot.head.as_ref(), input.kinematics.head.as_ref()) {
+            let v = match self.head_velocity {
+                HeadVelocity::Local => body.point_velocity(&k.position_m, &k.velocity_m_s),
+                HeadVelocity::Body => body.linear_velocity_m_s,
+            };
+            let c = drag_coefficient(rho, head.area_m2, head.reynolds_length_m, nu, v.norm());
+            sink("head_drag", Wrench::at_point(-c * self.drag_scale * v, k.position_m));
+        }
+        // Body drag at the centre of mass, eqs. 31-32, with the wetted area S.
+        let v = body.linear_velocity_m_s;
+        let b = &robot.body;
+        let c = drag_coefficient(rho, b.wetted_area_m2, b.length_m, nu, v.norm());
+        sink("body_drag", Wrench { force: -c * self.drag_scale * v, torque: Vec3::zeros() });
+        // Moment damping, eq. 33: M = -K_D omega^2 sgn(omega), per axis.
+        let w = body.angular_velocity_rad_s;
+        let kd = self.moment_damping_n_m_s2;
+        sink(
+            "moment_damping",
+            Wrench {
+                force: Vec3::zeros(),
+                torque: Vec3::new(-kd.x * w.x * w.x.abs(), -kd.y * w.y * w.y.abs(), -kd.z * w.z * w.z.abs()),
+            },
+        );
+    }
+}
+
+fn labels(s: &Surface) -> (&'static str, &'static str, &'static str) {
+    match (s.role, s.side) {
+        (SurfaceRole::Caudal, _) => ("caudal_lift", "caudal_drag", "caudal_pressure"),
+        (SurfaceRole::Pectoral, Some(Side::Left)) => ("pectoral_left_lift", "pectoral_left_drag", ""),
+        (SurfaceRole::Pectoral, Some(Side::Right)) => ("pectoral_right_lift", "pectoral_right_drag", ""),
+        (SurfaceRole::Pectoral, None) => ("pectoral_lift", "pectoral_drag", ""),
+        (SurfaceRole::Dorsal, _) => ("dorsal_lift", "dorsal_drag", ""),
+    }
+}
+
+impl ForceModel for QuasiSteady {
+    #[inline]
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+        let mut total = Wrench::zero();
+        self.evaluate(input, &mut |_, w| total += w);
+        total
+    }
+
+    fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
+        self.evaluate(input, &mut |name, w| sink(name, w));
+    }
+
+    fn name(&self) -> &str {
+        "quasi-steady"
+    }
+}

@@ -1,0 +1,230 @@
+//! Model files: a TOML file in `models/` names its components and their coefficients.
+//!
+//! ```toml
+//! name = "paper-quasi-steady"
+//! description = "..."
+//!
+//! [[component]]
+//! type = "quasi-steady"
+//! lift_law = "thin-wing"
+//! moment_damping_n_m_s2 = [0.05, 0.5, 0.5]
+//!
+//! [[component]]
+//! type = "hydrostatics"
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use tursiops_robot::Vec3;
+
+use crate::error::HydroError;
+use crate::hydrostatics::Hydrostatics;
+use crate::model::{Composite, ForceModel};
+use crate::quasi_steady::{HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime};
+
+/// A parsed model file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// Name shown in tables.
+    pub name: String,
+    /// What the model is and where its numbers come from.
+    #[serde(default)]
+    pub description: String,
+    /// Where calibrated numbers came from (written by `tursiops calibrate`).
+    #[serde(default)]
+    pub provenance: Option<toml::Table>,
+    /// The summed components.
+    #[serde(default, rename = "component")]
+    pub components: Vec<ComponentSpec>,
+    #[serde(skip)]
+    path: PathBuf,
+}
+
+/// One component of a model file, selected by its `type` key.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case")]
+pub enum ComponentSpec {
+    /// The paper's quasi-steady hydrofoil model (eqs. 5-33).
+    QuasiSteady(QuasiSteadySpec),
+    /// Gravity and buoyancy (eqs. 34-39).
+    Hydrostatics(HydrostaticsSpec),
+}
+
+/// Keys of a `type = "quasi-steady"` component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuasiSteadySpec {
+    /// `thin-wing` (default), `flat-plate` or `paper-eq5`.
+    #[serde(default)]
+    pub lift_law: LiftLawSpec,
+    /// `chordwise` (default) or `full` (paper literal).
+    #[serde(default)]
+    pub lift_inflow: LiftInflowSpec,
+    /// `cosine` (default), `sign` (paper literal) or `off`.
+    #[serde(default)]
+    pub pressure_law: PressureLawSpec,
+    /// `semichords` (default), `paper` or `off`.
+    #[serde(default)]
+    pub wagner_time: WagnerTimeSpec,
+    /// `local` (default) or `body` (paper literal).
+    #[serde(default)]
+    pub head_velocity: HeadVelocitySpec,
+    /// K_D of eq. 33 about x, y, z, N m s^2.
+    pub moment_damping_n_m_s2: [f64; 3],
+    /// Multiplier of the drag law (1 = paper).
+    #[serde(default = "one")]
+    pub drag_scale: f64,
+}
+
+/// Keys of a `type = "hydrostatics"` component (none yet; the mass and volume come from
+/// the robot).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydrostaticsSpec {}
+
+fn one() -> f64 {
+    1.0
+}
+
+macro_rules! choice {
+    ($name:ident => $target:ident { $($key:literal => $variant:ident),+ $(,)? }) => {
+        #[doc = concat!("File spelling of [`", stringify!($target), "`].")]
+        #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+        #[allow(missing_docs)]
+        pub enum $name {
+            #[default]
+            $( #[serde(rename = $key)] $variant, )+
+        }
+        impl From<$name> for $target {
+            fn from(s: $name) -> $target {
+                match s { $( $name::$variant => $target::$variant, )+ }
+            }
+        }
+    };
+}
+
+choice!(LiftLawSpec => LiftLaw { "thin-wing" => ThinWing, "flat-plate" => FlatPlate, "paper-eq5" => PaperEq5 });
+choice!(LiftInflowSpec => LiftInflow { "chordwise" => Chordwise, "full" => Full });
+choice!(PressureLawSpec => PressureLaw { "cosine" => Cosine, "sign" => Sign, "off" => Off });
+choice!(WagnerTimeSpec => WagnerTime { "semichords" => Semichords, "paper" => Paper, "off" => Off });
+choice!(HeadVelocitySpec => HeadVelocity { "local" => Local, "body" => Body });
+
+impl ModelSpec {
+    /// Parses a model file's text; `path` labels errors.
+    pub fn from_toml(text: &str, path: &Path) -> Result<ModelSpec, HydroError> {
+        let mut spec: ModelSpec = toml::from_str(text).map_err(|e| HydroError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().replace('\n', " ").trim().to_string(),
+        })?;
+        spec.path = path.to_path_buf();
+        Ok(spec)
+    }
+
+    /// Reads and parses a model file.
+    pub fn load(path: impl AsRef<Path>) -> Result<ModelSpec, HydroError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| HydroError::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        ModelSpec::from_toml(&text, path)
+    }
+
+    /// The compiled-in paper model (`models/paper-quasi-steady.toml`).
+    pub fn paper() -> Result<ModelSpec, HydroError> {
+        ModelSpec::from_toml(crate::PAPER_MODEL, Path::new("models/paper-quasi-steady.toml"))
+    }
+
+    /// No forces at all (`--model none`).
+    #[must_use]
+    pub fn none() -> ModelSpec {
+        ModelSpec {
+            name: "none".into(),
+            description: "no fluid forces: a coasting Kirchhoff body".into(),
+            provenance: None,
+            components: Vec::new(),
+            path: PathBuf::from("none"),
+        }
+    }
+
+    /// The file this spec came from.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The quasi-steady parameters of the first quasi-steady component, if any.
+    #[must_use]
+    pub fn quasi_steady(&self) -> Option<QuasiSteady> {
+        self.components.iter().find_map(|c| match c {
+            ComponentSpec::QuasiSteady(q) => Some(q.to_model()),
+            _ => None,
+        })
+    }
+
+    /// Validates every coefficient and builds the summed model for `robot` (the
+    /// hydrostatic weight uses its composite mass).
+    pub fn build(&self, robot: &tursiops_robot::Robot) -> Result<Composite, HydroError> {
+        self.build_for_mass(robot.rigid_body().mass_kg)
+    }
+
+    /// Validates every coefficient and builds the summed model for a robot of `mass_kg`.
+    pub fn build_for_mass(&self, mass_kg: f64) -> Result<Composite, HydroError> {
+        let mut parts: Vec<Box<dyn ForceModel>> = Vec::with_capacity(self.components.len());
+        for (i, c) in self.components.iter().enumerate() {
+            match c {
+                ComponentSpec::QuasiSteady(q) => {
+                    for (axis, v) in ["x", "y", "z"].iter().zip(q.moment_damping_n_m_s2) {
+                        if !(v.is_finite() && v >= 0.0) {
+                            return Err(self.invalid(
+                                &format!("component[{i}].moment_damping_n_m_s2.{axis}"),
+                                v,
+                                "must be finite and not negative",
+                            ));
+                        }
+                    }
+                    if !(q.drag_scale.is_finite() && q.drag_scale >= 0.0) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].drag_scale"),
+                            q.drag_scale,
+                            "must be finite and not negative",
+                        ));
+                    }
+                    parts.push(Box::new(q.to_model()));
+                }
+                ComponentSpec::Hydrostatics(_) => {
+                    if !(mass_kg.is_finite() && mass_kg >= 0.0) {
+                        return Err(self.invalid("mass_kg", mass_kg, "must be finite and not negative"));
+                    }
+                    parts.push(Box::new(Hydrostatics { mass_kg }));
+                }
+            }
+        }
+        Ok(Composite::new(self.name.clone(), parts))
+    }
+
+    fn invalid(&self, key: &str, v: f64, reason: &str) -> HydroError {
+        HydroError::InvalidValue {
+            path: self.path.clone(),
+            key: key.to_string(),
+            value: format!("{v}"),
+            reason: reason.to_string(),
+        }
+    }
+}
+
+impl QuasiSteadySpec {
+    fn to_model(&self) -> QuasiSteady {
+        QuasiSteady {
+            lift_law: self.lift_law.into(),
+            lift_inflow: self.lift_inflow.into(),
+            pressure_law: self.pressure_law.into(),
+            wagner_time: self.wagner_time.into(),
+            head_velocity: self.head_velocity.into(),
+            moment_damping_n_m_s2: Vec3::from(self.moment_damping_n_m_s2),
+            drag_scale: self.drag_scale,
+        }
+    }
+}

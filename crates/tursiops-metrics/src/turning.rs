@@ -1,0 +1,204 @@
+//! Steady-state detection and turning metrics.
+
+use crate::circle::fit_circle;
+
+/// A planar path sampled in time: world-frame centre-of-mass position and, optionally,
+/// the heading.
+#[derive(Clone, Copy, Debug)]
+pub struct Path2<'a> {
+    /// Time, s, strictly increasing.
+    pub t: &'a [f64],
+    /// x, m.
+    pub x: &'a [f64],
+    /// y, m.
+    pub y: &'a [f64],
+    /// Heading (yaw), rad; wrapped or unwrapped. Without it the heading of the path's
+    /// velocity is used.
+    pub yaw: Option<&'a [f64]>,
+}
+
+/// Options of [`turning_metrics`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetricsOptions {
+    /// Averaging window: one gait cycle, s.
+    pub period_s: f64,
+    /// Body length for radii in BL, m.
+    pub body_length_m: f64,
+    /// Absolute tolerance on the change of the cycle-mean yaw rate, rad/s. Default 1e-3.
+    pub tolerance_rad_s: f64,
+    /// Relative tolerance on that change. Default 0.005.
+    pub relative_tolerance: f64,
+    /// Consecutive cycles that must stay within tolerance. Default 3.
+    pub stable_cycles: usize,
+}
+
+impl MetricsOptions {
+    /// Defaults for a gait of period `period_s` and a robot of length `body_length_m`.
+    #[must_use]
+    pub fn new(period_s: f64, body_length_m: f64) -> MetricsOptions {
+        MetricsOptions {
+            period_s,
+            body_length_m,
+            tolerance_rad_s: 1e-3,
+            relative_tolerance: 0.005,
+            stable_cycles: 3,
+        }
+    }
+}
+
+/// Turning metrics of a path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurningMetrics {
+    /// Mean yaw rate over the steady cycles, rad/s (positive: left turn).
+    pub yaw_rate_rad_s: f64,
+    /// Turning radius of the fitted circle, m (infinite for a straight path).
+    pub radius_m: f64,
+    /// Radius in body lengths.
+    pub radius_bl: f64,
+    /// Mean speed of the centre of mass over the steady cycles, m/s.
+    pub speed_m_s: f64,
+    /// Whether the cycle-mean yaw rate settled; when not, the metrics are of the last
+    /// half of the run and should not be trusted.
+    pub settled: bool,
+    /// When the transient ended (start of the first steady cycle), s.
+    pub transient_s: f64,
+    /// Number of whole cycles averaged.
+    pub cycles: usize,
+    /// RMS distance of the path from the fitted circle, m.
+    pub fit_rms_m: f64,
+    /// Centre of the fitted circle, m.
+    pub centre_m: [f64; 2],
+}
+
+/// Errors of [`turning_metrics`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MetricsError {
+    /// Too short or malformed input.
+    #[error("trajectory: {0}")]
+    Input(String),
+}
+
+fn unwrap_angles(a: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(a.len());
+    let mut offset: f64 = 0.0;
+    let tau: f64 = std::f64::consts::TAU;
+    for (i, &v) in a.iter().enumerate() {
+        if i > 0 {
+            let d = v + offset - out[i - 1];
+            if d > std::f64::consts::PI {
+                offset -= tau * ((d + std::f64::consts::PI) / tau).floor();
+            } else if d < -std::f64::consts::PI {
+                offset += tau * ((-d + std::f64::consts::PI) / tau).floor();
+            }
+        }
+        out.push(v + offset);
+    }
+    out
+}
+
+/// Linear interpolation of `v` at time `t`.
+fn interp(t: &[f64], v: &[f64], at: f64) -> f64 {
+    let k = t.partition_point(|&s| s <= at);
+    if k == 0 {
+        return v[0];
+    }
+    if k >= t.len() {
+        return v[t.len() - 1];
+    }
+    let (t0, t1) = (t[k - 1], t[k]);
+    let w = if t1 > t0 { (at - t0) / (t1 - t0) } else { 0.0 };
+    v[k - 1] + w * (v[k] - v[k - 1])
+}
+
+/// Computes the turning metrics of `path` (see the crate documentation).
+pub fn turning_metrics(path: &Path2<'_>, opts: &MetricsOptions) -> Result<TurningMetrics, MetricsError> {
+    let n = path.t.len();
+    if path.x.len() != n || path.y.len() != n || path.yaw.is_some_and(|y| y.len() != n) {
+        return Err(MetricsError::Input("columns have different lengths".into()));
+    }
+    if n < 3 {
+        return Err(MetricsError::Input(format!("{n} samples; at least 3 are needed")));
+    }
+    if !(opts.period_s.is_finite() && opts.period_s > 0.0) {
+        return Err(MetricsError::Input(format!("period {} s must be positive", opts.period_s)));
+    }
+    for (name, col) in [("t", path.t), ("x", path.x), ("y", path.y)] {
+        if let Some(i) = col.iter().position(|v| !v.is_finite()) {
+            return Err(MetricsError::Input(format!("column {name}, row {i}: not a finite number")));
+        }
+    }
+    if let Some(i) = path.t.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(MetricsError::Input(format!("time is not strictly increasing at row {}", i + 1)));
+    }
+    let heading: Vec<f64> = match path.yaw {
+        Some(yaw) => {
+            if let Some(i) = yaw.iter().position(|v| !v.is_finite()) {
+                return Err(MetricsError::Input(format!("column yaw, row {i}: not a finite number")));
+            }
+            unwrap_angles(yaw)
+        }
+        None => {
+            let mut h: Vec<f64> = (0..n)
+                .map(|i| {
+                    let (a, b) = if i + 1 < n { (i, i + 1) } else { (i - 1, i) };
+                    (path.y[b] - path.y[a]).atan2(path.x[b] - path.x[a])
+                })
+                .collect();
+            h = unwrap_angles(&h);
+            h
+        }
+    };
+    let t0 = path.t[0];
+    let span = path.t[n - 1] - t0;
+    let cycles = (span / opts.period_s + 1e-9).floor() as usize;
+    if cycles < 2 {
+        return Err(MetricsError::Input(format!(
+            "{span:.3} s of data hold fewer than two {:.3} s cycles",
+            opts.period_s
+        )));
+    }
+    let bounds: Vec<f64> = (0..=cycles).map(|k| t0 + k as f64 * opts.period_s).collect();
+    let psi: Vec<f64> = bounds.iter().map(|&b| interp(path.t, &heading, b)).collect();
+    let means: Vec<f64> = psi.windows(2).map(|w| (w[1] - w[0]) / opts.period_s).collect();
+    let stable = |k: usize| {
+        let d = (means[k] - means[k - 1]).abs();
+        d <= opts.tolerance_rad_s.max(opts.relative_tolerance * means[k].abs())
+    };
+    let need = opts.stable_cycles.max(1);
+    let mut start = None;
+    for k in 1..means.len() {
+        if k + need <= means.len() && (k..k + need).all(stable) {
+            start = Some(k);
+            break;
+        }
+    }
+    let settled = start.is_some();
+    let first = start.unwrap_or(cycles / 2).min(cycles - 1);
+    let used = cycles - first;
+    let (ta, tb) = (bounds[first], bounds[cycles]);
+    let yaw_rate = (psi[cycles] - psi[first]) / (tb - ta);
+    let lo = path.t.partition_point(|&s| s < ta);
+    let hi = path.t.partition_point(|&s| s <= tb);
+    let xs = &path.x[lo..hi];
+    let ys = &path.y[lo..hi];
+    let length: f64 = xs.windows(2).zip(ys.windows(2)).map(|(a, b)| (a[1] - a[0]).hypot(b[1] - b[0])).sum();
+    let dt = path.t[hi - 1] - path.t[lo];
+    let speed = if dt > 0.0 { length / dt } else { 0.0 };
+    let circle = fit_circle(xs, ys);
+    let (radius, fit_rms, centre) = match circle {
+        Some(c) if c.radius.is_finite() => (c.radius, c.rms_residual, [c.cx, c.cy]),
+        _ => (f64::INFINITY, 0.0, [f64::NAN, f64::NAN]),
+    };
+    Ok(TurningMetrics {
+        yaw_rate_rad_s: yaw_rate,
+        radius_m: radius,
+        radius_bl: radius / opts.body_length_m,
+        speed_m_s: speed,
+        settled,
+        transient_s: ta - t0,
+        cycles: used,
+        fit_rms_m: fit_rms,
+        centre_m: centre,
+    })
+}

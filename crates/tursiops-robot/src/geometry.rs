@@ -1,0 +1,85 @@
+//! Geometry-derived properties from the URDF collision shapes (parry3d): displaced volume,
+//! its centroid (the centre of buoyancy a fully submerged robot would have) and the
+//! planform area of each link, so that the hand-entered hydrodynamic annotations of a new
+//! robot can be checked against its geometry.
+
+use nalgebra::Point3;
+use parry3d_f64::math::Vector as PVec;
+use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, Shape};
+
+use crate::robot::Robot;
+use crate::Vec3;
+
+/// Volume, centroid and areas derived from the collision geometry in the rest pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeometrySummary {
+    /// Total displaced volume of all collision shapes, m^3.
+    pub volume_m3: f64,
+    /// Centroid of that volume in the body frame, m.
+    pub centroid_m: Vec3,
+    /// For each link with collision geometry: its name and its largest projected
+    /// (planform) area, m^2. For a thin box this is the fin area.
+    pub link_areas_m2: Vec<(String, f64)>,
+    /// Collision shapes that could not be measured (meshes), by link name.
+    pub unsupported: Vec<String>,
+}
+
+impl Robot {
+    /// Volume, centroid and areas of the collision geometry, computed with parry3d.
+    #[must_use]
+    pub fn geometry(&self) -> GeometrySummary {
+        let poses = self.link_poses(&[]);
+        let mut volume = 0.0;
+        let mut first = Vec3::zeros();
+        let mut areas = Vec::new();
+        let mut unsupported = Vec::new();
+        for (link, pose) in self.links.iter().zip(&poses) {
+            let mut area: f64 = 0.0;
+            for (origin, geom) in &link.collision {
+                // Local volume, centroid (in the shape's own frame) and planform area.
+                let (props, local_area) = match *geom {
+                    urdf_rs::Geometry::Box { size } => {
+                        let [a, b, c] = size.0;
+                        let mut dims = [a.abs(), b.abs(), c.abs()];
+                        dims.sort_by(f64::total_cmp);
+                        let s = Cuboid::new(PVec::new(a / 2.0, b / 2.0, c / 2.0));
+                        (s.mass_properties(1.0), dims[1] * dims[2])
+                    }
+                    urdf_rs::Geometry::Sphere { radius } => {
+                        let s = Ball::new(radius);
+                        (s.mass_properties(1.0), std::f64::consts::PI * radius * radius)
+                    }
+                    urdf_rs::Geometry::Cylinder { radius, length } => {
+                        // parry's cylinder axis is y, URDF's is z; volume and centroid
+                        // (at the origin) do not depend on the axis.
+                        let s = Cylinder::new(length / 2.0, radius);
+                        (s.mass_properties(1.0), (2.0 * radius * length).max(std::f64::consts::PI * radius * radius))
+                    }
+                    urdf_rs::Geometry::Capsule { radius, length } => {
+                        let s = Capsule::new_z(length / 2.0, radius);
+                        (s.mass_properties(1.0), 2.0 * radius * length + std::f64::consts::PI * radius * radius)
+                    }
+                    urdf_rs::Geometry::Mesh { .. } => {
+                        unsupported.push(link.name.clone());
+                        continue;
+                    }
+                };
+                let v = props.mass();
+                let com = props.local_com;
+                let c = pose * origin * Point3::new(com.x, com.y, com.z);
+                volume += v;
+                first += v * c.coords;
+                area = area.max(local_area);
+            }
+            if !link.collision.is_empty() {
+                areas.push((link.name.clone(), area));
+            }
+        }
+        GeometrySummary {
+            volume_m3: volume,
+            centroid_m: if volume > 0.0 { first / volume } else { first },
+            link_areas_m2: areas,
+            unsupported,
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! Fin and head kinematics in the body frame: the paper's eqs. 1-4, generalised from its
+//! hand-derived D-H expressions to any URDF tree of revolute joints.
+//!
+//! For every link the pose and the velocity relative to the body follow the tree from the
+//! root: `R_c = R_p R_origin R(axis, q)`, `omega_c = omega_p + qdot R_p R_origin axis`,
+//! and a point `x` of the link moves at `v_c + omega_c x (x - o_c)` relative to the body
+//! (the `v_0^i` of eq. 1, eq. 4 in the paper's special case).
+
+use nalgebra::{Matrix3, UnitQuaternion};
+
+use crate::robot::Robot;
+use crate::Vec3;
+
+/// Angle, rate and stroke clock of one joint at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointMotion {
+    /// Joint angle, rad.
+    pub angle_rad: f64,
+    /// Joint rate, rad/s.
+    pub rate_rad_s: f64,
+    /// Time since the joint's current stroke began (its rate last changed sign), s;
+    /// `f64::INFINITY` for a joint held still. The origin of the Wagner-type factor of
+    /// the paper's eq. 20.
+    pub stroke_time_s: f64,
+}
+
+impl Default for JointMotion {
+    fn default() -> Self {
+        JointMotion {
+            angle_rad: 0.0,
+            rate_rad_s: 0.0,
+            stroke_time_s: f64::INFINITY,
+        }
+    }
+}
+
+/// Something that prescribes every joint's motion in time: a gait.
+pub trait JointTrajectory: Send + Sync {
+    /// Writes the motion of every joint at time `t_s` into `out` (indexed by `JointId`).
+    /// Must not allocate: it runs inside the integrator's step loop.
+    fn sample(&self, t_s: f64, out: &mut [JointMotion]);
+
+    /// Period of one gait cycle, s (the averaging window of the turning metrics).
+    fn period_s(&self) -> f64;
+}
+
+impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
+    fn sample(&self, t_s: f64, out: &mut [JointMotion]) {
+        (**self).sample(t_s, out);
+    }
+    fn period_s(&self) -> f64 {
+        (**self).period_s()
+    }
+}
+
+impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
+    fn sample(&self, t_s: f64, out: &mut [JointMotion]) {
+        (**self).sample(t_s, out);
+    }
+    fn period_s(&self) -> f64 {
+        (**self).period_s()
+    }
+}
+
+/// Kinematics of one hydrodynamic element (a fin surface or the head) in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ElementKinematics {
+    /// Centroid position relative to the centre of mass, m (`r_i` of eq. 1).
+    pub position_m: Vec3,
+    /// Centroid velocity relative to the body, m/s (`v_0^i` of eq. 1).
+    pub velocity_m_s: Vec3,
+    /// Unit normal (eqs. 8 and 22, generalised).
+    pub normal: Vec3,
+    /// Unit spanwise axis.
+    pub span: Vec3,
+    /// Angular velocity of the element relative to the body, rad/s.
+    pub angular_velocity_rad_s: Vec3,
+    /// Time since the element's current stroke began, s (see [`JointMotion`]).
+    pub stroke_time_s: f64,
+}
+
+impl Default for ElementKinematics {
+    fn default() -> Self {
+        ElementKinematics {
+            position_m: Vec3::zeros(),
+            velocity_m_s: Vec3::zeros(),
+            normal: Vec3::z(),
+            span: Vec3::y(),
+            angular_velocity_rad_s: Vec3::zeros(),
+            stroke_time_s: f64::INFINITY,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct LinkFrame {
+    rot: Matrix3<f64>,
+    origin: Vec3,
+    omega: Vec3,
+    vel: Vec3,
+    stroke: f64,
+}
+
+impl Default for LinkFrame {
+    fn default() -> Self {
+        LinkFrame {
+            rot: Matrix3::identity(),
+            origin: Vec3::zeros(),
+            omega: Vec3::zeros(),
+            vel: Vec3::zeros(),
+            stroke: f64::INFINITY,
+        }
+    }
+}
+
+/// Reusable buffers holding the body-frame kinematics of a robot at one instant; update
+/// with [`Kinematics::update`] inside a step loop without allocating.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    frames: Vec<LinkFrame>,
+    /// One entry per [`Robot::surfaces`] entry, in the same order.
+    pub surfaces: Vec<ElementKinematics>,
+    /// The head, if the robot has one.
+    pub head: Option<ElementKinematics>,
+}
+
+impl Kinematics {
+    /// Buffers sized for `robot`, in the rest pose.
+    #[must_use]
+    pub fn new(robot: &Robot) -> Kinematics {
+        let mut k = Kinematics {
+            frames: vec![LinkFrame::default(); robot.links().len()],
+            surfaces: vec![ElementKinematics::default(); robot.surfaces.len()],
+            head: robot.head.as_ref().map(|_| ElementKinematics::default()),
+        };
+        let rest = vec![JointMotion::default(); robot.joints().len()];
+        k.update(robot, &rest);
+        k
+    }
+
+    /// Recomputes every element's kinematics for the given joint motions (indexed by
+    /// `JointId`; a shorter slice holds the remaining joints at rest).
+    pub fn update(&mut self, robot: &Robot, motions: &[JointMotion]) {
+        let joints = robot.joints();
+        for (i, link) in robot.links().iter().enumerate().skip(1) {
+            let Some(jid) = link.parent_joint else { continue };
+            let joint = &joints[jid.0];
+            let m = motions.get(jid.0).copied().unwrap_or_default();
+            let p = self.frames[joint.parent.0];
+            let jrot = joint.origin.rotation.to_rotation_matrix();
+            let r_joint = p.rot * jrot.matrix();
+            let axis = r_joint * joint.axis.into_inner();
+            let q = UnitQuaternion::from_axis_angle(&joint.axis, m.angle_rad);
+            let rot = r_joint * q.to_rotation_matrix().matrix();
+            let origin = p.origin + p.rot * joint.origin.translation.vector;
+            let (omega, rate) = if joint.is_movable() {
+                (p.omega + axis * m.rate_rad_s, m.rate_rad_s)
+            } else {
+                (p.omega, 0.0)
+            };
+            let vel = p.vel + p.omega.cross(&(origin - p.origin));
+            let own_stroke = if rate != 0.0 { m.stroke_time_s } else { f64::INFINITY };
+            self.frames[i] = LinkFrame {
+                rot,
+                origin,
+                omega,
+                vel,
+                stroke: own_stroke.min(p.stroke),
+            };
+        }
+        for (out, s) in self.surfaces.iter_mut().zip(&robot.surfaces) {
+            let f = &self.frames[s.link.0];
+            let pos = f.origin + f.rot * s.centroid_m;
+            *out = ElementKinematics {
+                position_m: pos,
+                velocity_m_s: f.vel + f.omega.cross(&(pos - f.origin)),
+                normal: f.rot * s.normal,
+                span: f.rot * s.span_axis,
+                angular_velocity_rad_s: f.omega,
+                stroke_time_s: f.stroke,
+            };
+        }
+        if let (Some(out), Some(h)) = (self.head.as_mut(), robot.head.as_ref()) {
+            let f = &self.frames[h.link.0];
+            let pos = f.origin + f.rot * h.centroid_m;
+            *out = ElementKinematics {
+                position_m: pos,
+                velocity_m_s: f.vel + f.omega.cross(&(pos - f.origin)),
+                normal: f.rot * Vec3::x(),
+                span: f.rot * Vec3::y(),
+                angular_velocity_rad_s: f.omega,
+                stroke_time_s: f.stroke,
+            };
+        }
+    }
+}

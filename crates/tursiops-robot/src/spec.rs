@@ -1,0 +1,93 @@
+//! The on-disk schema of a `*.hydro.toml` file. Units are in the key names; unknown keys
+//! are errors.
+
+use serde::Deserialize;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct HydroFile {
+    /// URDF path relative to the hydro file.
+    pub urdf: Option<String>,
+    pub fluid: FluidSpec,
+    pub body: BodySpec,
+    pub added_mass: AddedMassSpec,
+    pub head: Option<HeadSpec>,
+    #[serde(default)]
+    pub surface: Vec<SurfaceSpec>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct FluidSpec {
+    pub density_kg_m3: f64,
+    pub kinematic_viscosity_m2_s: f64,
+    pub gravity_m_s2: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct BodySpec {
+    pub link: String,
+    pub length_m: f64,
+    pub width_m: f64,
+    pub height_m: f64,
+    pub wetted_area_m2: f64,
+    pub buoyancy_volume_m3: f64,
+    pub centre_of_buoyancy_m: [f64; 3],
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub assumed: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct AddedMassSpec {
+    pub surge_kg: f64,
+    pub sway_kg: f64,
+    pub heave_kg: f64,
+    pub roll_kg_m2: f64,
+    pub pitch_kg_m2: f64,
+    pub yaw_kg_m2: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct HeadSpec {
+    pub link: String,
+    pub area_m2: f64,
+    pub reynolds_length_m: f64,
+    pub centroid_m: [f64; 3],
+}
+
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum RoleSpec {
+    Caudal,
+    Pectoral,
+    Dorsal,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum SideSpec {
+    Left,
+    Right,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SurfaceSpec {
+    pub link: String,
+    pub role: RoleSpec,
+    pub side: Option<SideSpec>,
+    pub area_m2: f64,
+    pub centroid_m: [f64; 3],
+    pub normal: [f64; 3],
+    pub span_axis: [f64; 3],
+    pub chord_m: f64,
+    pub aspect_ratio: f64,
+    pub reynolds_length_m: f64,
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub assumed: Vec<String>,
+}

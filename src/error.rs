@@ -1,0 +1,30 @@
+/// Any error of a simulation, composed from the workspace crates' errors.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Robot description.
+    #[error(transparent)]
+    Robot(#[from] tursiops_robot::RobotError),
+    /// Force model file or parameter.
+    #[error(transparent)]
+    Hydro(#[from] tursiops_hydro::HydroError),
+    /// Dynamics or integration (divergence included).
+    #[error(transparent)]
+    Dynamics(#[from] tursiops_dynamics::DynamicsError),
+    /// Gait parameters.
+    #[error(transparent)]
+    Gait(#[from] tursiops_gait::GaitError),
+    /// Metrics of the resulting trajectory.
+    #[error(transparent)]
+    Metrics(#[from] tursiops_metrics::MetricsError),
+    /// A simulation setting is out of range.
+    #[error("`{key}` = {value}: {reason}")]
+    InvalidValue {
+        /// The setting.
+        key: String,
+        /// Its value.
+        value: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+}

@@ -1,0 +1,270 @@
+use tursiops_dynamics::{
+    BodyDynamics, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator, State, StateVector, integrate,
+};
+use tursiops_gait::{GaitParams, PatternGait};
+use tursiops_hydro::{ForceModel, ModelSpec};
+use tursiops_metrics::{MetricsOptions, Path2, TurningMetrics, turning_metrics};
+use tursiops_robot::{JointTrajectory, Robot, Vec3};
+
+use crate::error::Error;
+
+/// A recorded trajectory, one row per recorded step (columns as vectors).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// World x of the centre of mass, m.
+    pub x_m: Vec<f64>,
+    /// World y, m.
+    pub y_m: Vec<f64>,
+    /// World z, m.
+    pub z_m: Vec<f64>,
+    /// Heading (yaw), rad, in (-pi, pi].
+    pub yaw_rad: Vec<f64>,
+    /// Body-frame surge velocity, m/s.
+    pub u_m_s: Vec<f64>,
+    /// Body-frame sway velocity, m/s.
+    pub v_m_s: Vec<f64>,
+    /// Body-frame yaw rate, rad/s.
+    pub r_rad_s: Vec<f64>,
+    /// Kinetic energy of body and added mass, J.
+    pub kinetic_energy_j: Vec<f64>,
+}
+
+impl Trajectory {
+    fn with_capacity(n: usize) -> Trajectory {
+        Trajectory {
+            t_s: Vec::with_capacity(n),
+            x_m: Vec::with_capacity(n),
+            y_m: Vec::with_capacity(n),
+            z_m: Vec::with_capacity(n),
+            yaw_rad: Vec::with_capacity(n),
+            u_m_s: Vec::with_capacity(n),
+            v_m_s: Vec::with_capacity(n),
+            r_rad_s: Vec::with_capacity(n),
+            kinetic_energy_j: Vec::with_capacity(n),
+        }
+    }
+
+    /// Number of rows.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.t_s.len()
+    }
+
+    /// Whether there are no rows.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.t_s.is_empty()
+    }
+}
+
+/// What a simulation produced.
+#[derive(Clone, Debug)]
+pub struct SimulationResult {
+    /// The recorded path.
+    pub trajectory: Trajectory,
+    /// Turning metrics of the path.
+    pub metrics: TurningMetrics,
+    /// Gait cycle used for averaging, s.
+    pub period_s: f64,
+    /// Kinetic energy (body + added mass) at the start, J.
+    pub kinetic_energy_start_j: f64,
+    /// Kinetic energy at the end, J.
+    pub kinetic_energy_end_j: f64,
+    /// The final state.
+    pub final_state: State,
+}
+
+/// A simulation: robot + force model + gait + integrator. Build it with the consuming
+/// setters, then [`run`](Simulation::run).
+pub struct Simulation {
+    robot: Robot,
+    model: Box<dyn ForceModel>,
+    gait: GaitParams,
+    custom_gait: Option<Box<dyn JointTrajectory>>,
+    duration_s: f64,
+    dt_s: f64,
+    integrator: IntegratorKind,
+    dynamics: DynamicsOptions,
+    initial_twist: [f64; 6],
+    record_every: usize,
+}
+
+impl Simulation {
+    /// The embedded dolphin under the embedded paper model, straight gait, 60 s at 1 ms
+    /// with RK4, 6-DOF.
+    pub fn dolphin() -> Result<Simulation, Error> {
+        let robot = Robot::dolphin()?;
+        let model = ModelSpec::paper()?.build(&robot)?;
+        Ok(Simulation::new(robot, Box::new(model)))
+    }
+
+    /// A simulation of `robot` under `model` with the default settings.
+    #[must_use]
+    pub fn new(robot: Robot, model: Box<dyn ForceModel>) -> Simulation {
+        Simulation {
+            robot,
+            model,
+            gait: GaitParams::default(),
+            custom_gait: None,
+            duration_s: 60.0,
+            dt_s: 1e-3,
+            integrator: IntegratorKind::Rk4,
+            dynamics: DynamicsOptions::default(),
+            initial_twist: [0.0; 6],
+            record_every: 10,
+        }
+    }
+
+    /// Replaces the force model.
+    #[must_use]
+    pub fn model(mut self, model: Box<dyn ForceModel>) -> Simulation {
+        self.model = model;
+        self
+    }
+
+    /// Uses one of the paper's patterns with these parameters.
+    #[must_use]
+    pub fn gait(mut self, params: GaitParams) -> Simulation {
+        self.gait = params;
+        self.custom_gait = None;
+        self
+    }
+
+    /// Uses any joint trajectory as the gait.
+    #[must_use]
+    pub fn custom_gait(mut self, gait: Box<dyn JointTrajectory>) -> Simulation {
+        self.custom_gait = Some(gait);
+        self
+    }
+
+    /// Simulated duration, s (default 60).
+    #[must_use]
+    pub fn duration_s(mut self, d: f64) -> Simulation {
+        self.duration_s = d;
+        self
+    }
+
+    /// Fixed time step, s (default 0.001).
+    #[must_use]
+    pub fn dt_s(mut self, dt: f64) -> Simulation {
+        self.dt_s = dt;
+        self
+    }
+
+    /// Integrator (default RK4).
+    #[must_use]
+    pub fn integrator(mut self, kind: IntegratorKind) -> Simulation {
+        self.integrator = kind;
+        self
+    }
+
+    /// Equations-of-motion options (Munk moment, planar mode).
+    #[must_use]
+    pub fn dynamics(mut self, options: DynamicsOptions) -> Simulation {
+        self.dynamics = options;
+        self
+    }
+
+    /// Initial body-frame twist `[u, v, w, p, q, r]` (m/s, rad/s); default at rest.
+    #[must_use]
+    pub fn initial_twist(mut self, twist: [f64; 6]) -> Simulation {
+        self.initial_twist = twist;
+        self
+    }
+
+    /// Record every `n`-th step (default 10: 100 Hz at 1 ms).
+    #[must_use]
+    pub fn record_every(mut self, n: usize) -> Simulation {
+        self.record_every = n.max(1);
+        self
+    }
+
+    /// The robot.
+    #[must_use]
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// Runs the simulation and computes the turning metrics.
+    pub fn run(&self) -> Result<SimulationResult, Error> {
+        let invalid = |key: &str, v: f64, reason: &str| Error::InvalidValue {
+            key: key.into(),
+            value: format!("{v}"),
+            reason: reason.into(),
+        };
+        if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
+            return Err(invalid("dt_s", self.dt_s, "the time step must be finite and positive"));
+        }
+        if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
+            return Err(invalid("duration_s", self.duration_s, "the duration must be finite and positive"));
+        }
+        if self.dt_s > self.duration_s {
+            return Err(invalid("dt_s", self.dt_s, "the time step is longer than the duration"));
+        }
+        if let Some((i, v)) = self.initial_twist.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(invalid(&format!("initial_twist[{i}]"), *v, "must be finite"));
+        }
+        let pattern_gait;
+        let gait: &dyn JointTrajectory = match &self.custom_gait {
+            Some(g) => g.as_ref(),
+            None => {
+                pattern_gait = PatternGait::new(&self.robot, self.gait)?;
+                &pattern_gait
+            }
+        };
+        let dynamics = BodyDynamics::from_robot(&self.robot, self.dynamics)?;
+        let [u, v, w, p, q, r] = self.initial_twist;
+        let mut lin = Vec3::new(u, v, w);
+        let mut ang = Vec3::new(p, q, r);
+        if self.dynamics.planar {
+            lin.z = 0.0;
+            ang.x = 0.0;
+            ang.y = 0.0;
+        }
+        let state = State::new(Vec3::zeros(), nalgebra::UnitQuaternion::identity(), lin, ang);
+        let e0 = dynamics.kinetic_energy(&lin, &ang);
+        let steps = (self.duration_s / self.dt_s).round() as usize;
+        let every = self.record_every;
+        let mut traj = Trajectory::with_capacity(steps / every + 2);
+        let mut sim = Simulator::new(&self.robot, self.model.as_ref(), gait, dynamics.clone());
+        let mut y: StateVector = state.0;
+        let mut record = |n: usize, t: f64, y: &StateVector| {
+            if n % every == 0 || n == steps {
+                let s = State(*y);
+                let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
+                traj.t_s.push(t);
+                traj.x_m.push(y[0]);
+                traj.y_m.push(y[1]);
+                traj.z_m.push(y[2]);
+                traj.yaw_rad.push(s.yaw());
+                traj.u_m_s.push(lin.x);
+                traj.v_m_s.push(lin.y);
+                traj.r_rad_s.push(ang.z);
+                traj.kinetic_energy_j.push(dynamics.kinetic_energy(&lin, &ang));
+            }
+        };
+        match self.integrator {
+            IntegratorKind::Rk4 => integrate(&mut sim, &mut Rk4, &mut y, 0.0, self.dt_s, steps, &mut record)?,
+            IntegratorKind::Euler => {
+                integrate(&mut sim, &mut SemiImplicitEuler, &mut y, 0.0, self.dt_s, steps, &mut record)?
+            }
+        }
+        let final_state = State(y);
+        let e1 = dynamics.kinetic_energy(&final_state.linear_velocity(), &final_state.angular_velocity());
+        let period = gait.period_s();
+        let metrics = turning_metrics(
+            &Path2 { t: &traj.t_s, x: &traj.x_m, y: &traj.y_m, yaw: Some(&traj.yaw_rad) },
+            &MetricsOptions::new(period, self.robot.body_length_m()),
+        )?;
+        Ok(SimulationResult {
+            trajectory: traj,
+            metrics,
+            period_s: period,
+            kinetic_energy_start_j: e0,
+            kinetic_energy_end_j: e1,
+            final_state,
+        })
+    }
+}
