@@ -21,9 +21,9 @@
 <robot name="robotic_dolphin">
   <link name="body">
     <inertial>
-      <origin xyz="-0.005423913043 0 0.000869565217" rpy="0 0 0"/>
+      <origin xyz="-0.005365942029 0 0.000869565217" rpy="0 0 0"/>
       <mass value="13.80"/>
-      <inertia ixx="0.343770565" ixy="0" ixz="-0.001505087" iyy="3.079151835" iyz="0" izz="3.090346270"/>
+      <inertia ixx="0.343770565" ixy="0" ixz="-0.001504391" iyy="3.079560467" iyz="0" izz="3.090754902"/>
     </inertial>
     <collision>
       <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>

@@ -1,5 +1,6 @@
 use tursiops_dynamics::{
-    BodyDynamics, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator, State, StateVector, integrate,
+    BodyDynamics, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator, State,
+    StateVector, integrate,
 };
 use tursiops_gait::{GaitParams, PatternGait};
 use tursiops_hydro::{ForceModel, ModelSpec};
@@ -195,16 +196,37 @@ impl Simulation {
             reason: reason.into(),
         };
         if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
-            return Err(invalid("dt_s", self.dt_s, "the time step must be finite and positive"));
+            return Err(invalid(
+                "dt_s",
+                self.dt_s,
+                "the time step must be finite and positive",
+            ));
         }
         if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
-            return Err(invalid("duration_s", self.duration_s, "the duration must be finite and positive"));
+            return Err(invalid(
+                "duration_s",
+                self.duration_s,
+                "the duration must be finite and positive",
+            ));
         }
         if self.dt_s > self.duration_s {
-            return Err(invalid("dt_s", self.dt_s, "the time step is longer than the duration"));
+            return Err(invalid(
+                "dt_s",
+                self.dt_s,
+                "the time step is longer than the duration",
+            ));
         }
-        if let Some((i, v)) = self.initial_twist.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(invalid(&format!("initial_twist[{i}]"), *v, "must be finite"));
+        if let Some((i, v)) = self
+            .initial_twist
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
+            return Err(invalid(
+                &format!("initial_twist[{i}]"),
+                *v,
+                "must be finite",
+            ));
         }
         let pattern_gait;
         let gait: &dyn JointTrajectory = match &self.custom_gait {
@@ -223,7 +245,12 @@ impl Simulation {
             ang.x = 0.0;
             ang.y = 0.0;
         }
-        let state = State::new(Vec3::zeros(), nalgebra::UnitQuaternion::identity(), lin, ang);
+        let state = State::new(
+            Vec3::zeros(),
+            nalgebra::UnitQuaternion::identity(),
+            lin,
+            ang,
+        );
         let e0 = dynamics.kinetic_energy(&lin, &ang);
         let steps = (self.duration_s / self.dt_s).round() as usize;
         let every = self.record_every;
@@ -231,7 +258,7 @@ impl Simulation {
         let mut sim = Simulator::new(&self.robot, self.model.as_ref(), gait, dynamics.clone());
         let mut y: StateVector = state.0;
         let mut record = |n: usize, t: f64, y: &StateVector| {
-            if n % every == 0 || n == steps {
+            if n.is_multiple_of(every) || n == steps {
                 let s = State(*y);
                 let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
                 traj.t_s.push(t);
@@ -242,20 +269,43 @@ impl Simulation {
                 traj.u_m_s.push(lin.x);
                 traj.v_m_s.push(lin.y);
                 traj.r_rad_s.push(ang.z);
-                traj.kinetic_energy_j.push(dynamics.kinetic_energy(&lin, &ang));
+                traj.kinetic_energy_j
+                    .push(dynamics.kinetic_energy(&lin, &ang));
             }
         };
         match self.integrator {
-            IntegratorKind::Rk4 => integrate(&mut sim, &mut Rk4, &mut y, 0.0, self.dt_s, steps, &mut record)?,
-            IntegratorKind::Euler => {
-                integrate(&mut sim, &mut SemiImplicitEuler, &mut y, 0.0, self.dt_s, steps, &mut record)?
-            }
+            IntegratorKind::Rk4 => integrate(
+                &mut sim,
+                &mut Rk4,
+                &mut y,
+                0.0,
+                self.dt_s,
+                steps,
+                &mut record,
+            )?,
+            IntegratorKind::Euler => integrate(
+                &mut sim,
+                &mut SemiImplicitEuler,
+                &mut y,
+                0.0,
+                self.dt_s,
+                steps,
+                &mut record,
+            )?,
         }
         let final_state = State(y);
-        let e1 = dynamics.kinetic_energy(&final_state.linear_velocity(), &final_state.angular_velocity());
+        let e1 = dynamics.kinetic_energy(
+            &final_state.linear_velocity(),
+            &final_state.angular_velocity(),
+        );
         let period = gait.period_s();
         let metrics = turning_metrics(
-            &Path2 { t: &traj.t_s, x: &traj.x_m, y: &traj.y_m, yaw: Some(&traj.yaw_rad) },
+            &Path2 {
+                t: &traj.t_s,
+                x: &traj.x_m,
+                y: &traj.y_m,
+                yaw: Some(&traj.yaw_rad),
+            },
             &MetricsOptions::new(period, self.robot.body_length_m()),
         )?;
         Ok(SimulationResult {

@@ -41,7 +41,10 @@ const PLANAR: [usize; 3] = [0, 1, 5];
 impl BodyDynamics {
     /// Rigid-body mass and inertia from the robot's composite rest pose, added mass from
     /// its hydro annotations (diagonal, eq. 45).
-    pub fn from_robot(robot: &Robot, options: DynamicsOptions) -> Result<BodyDynamics, DynamicsError> {
+    pub fn from_robot(
+        robot: &Robot,
+        options: DynamicsOptions,
+    ) -> Result<BodyDynamics, DynamicsError> {
         let rb = robot.rigid_body();
         let mut m = Matrix6::zeros();
         for i in 0..3 {
@@ -57,16 +60,27 @@ impl BodyDynamics {
 
     /// From a 6x6 rigid-body mass matrix and a 6x6 added-mass matrix (both about the
     /// centre of mass, body axes, ordered surge, sway, heave, roll, pitch, yaw).
-    pub fn new(rigid: Matrix6<f64>, added: Matrix6<f64>, options: DynamicsOptions) -> Result<BodyDynamics, DynamicsError> {
+    pub fn new(
+        rigid: Matrix6<f64>,
+        added: Matrix6<f64>,
+        options: DynamicsOptions,
+    ) -> Result<BodyDynamics, DynamicsError> {
         let mass = rigid + added;
         if !mass.iter().all(|v| v.is_finite()) {
-            return Err(DynamicsError::MassMatrix { detail: "non-finite entry".into() });
+            return Err(DynamicsError::MassMatrix {
+                detail: "non-finite entry".into(),
+            });
         }
         if (mass - mass.transpose()).abs().max() > 1e-9 * mass.abs().max().max(1.0) {
-            return Err(DynamicsError::MassMatrix { detail: "not symmetric".into() });
+            return Err(DynamicsError::MassMatrix {
+                detail: "not symmetric".into(),
+            });
         }
         let chol = mass.cholesky().ok_or_else(|| DynamicsError::MassMatrix {
-            detail: format!("not positive definite (diagonal {:?})", mass.diagonal().as_slice()),
+            detail: format!(
+                "not positive definite (diagonal {:?})",
+                mass.diagonal().as_slice()
+            ),
         })?;
         let inverse = chol.inverse();
         let mut sub = Matrix3::zeros();
@@ -78,7 +92,12 @@ impl BodyDynamics {
         let planar_inverse = sub.try_inverse().ok_or_else(|| DynamicsError::MassMatrix {
             detail: "planar block is singular".into(),
         })?;
-        Ok(BodyDynamics { mass, inverse, planar_inverse, options })
+        Ok(BodyDynamics {
+            mass,
+            inverse,
+            planar_inverse,
+            options,
+        })
     }
 
     /// The generalised mass matrix `M_RB + M_A`.
@@ -99,7 +118,10 @@ impl BodyDynamics {
     pub fn momentum(&self, v: &Vec3, w: &Vec3) -> (Vec3, Vec3) {
         let nu = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
         let p = self.mass * nu;
-        (p.fixed_rows::<3>(0).into_owned(), p.fixed_rows::<3>(3).into_owned())
+        (
+            p.fixed_rows::<3>(0).into_owned(),
+            p.fixed_rows::<3>(3).into_owned(),
+        )
     }
 
     /// Kinetic energy of body and entrained fluid, `nu^T M nu / 2`, J.
@@ -127,7 +149,10 @@ impl BodyDynamics {
             (Vec3::new(a[0], a[1], 0.0), Vec3::new(0.0, 0.0, a[2]))
         } else {
             let a = self.inverse * rhs;
-            (a.fixed_rows::<3>(0).into_owned(), a.fixed_rows::<3>(3).into_owned())
+            (
+                a.fixed_rows::<3>(0).into_owned(),
+                a.fixed_rows::<3>(3).into_owned(),
+            )
         }
     }
 }

@@ -115,8 +115,19 @@ pub enum IntegratorKind {
 const MAX_SPEED_M_S: f64 = 100.0;
 const MAX_RATE_RAD_S: f64 = 1.0e3;
 const NAMES: [&str; 13] = [
-    "x position", "y position", "z position", "quaternion w", "quaternion x", "quaternion y", "quaternion z",
-    "surge velocity u", "sway velocity v", "heave velocity w", "roll rate p", "pitch rate q", "yaw rate r",
+    "x position",
+    "y position",
+    "z position",
+    "quaternion w",
+    "quaternion x",
+    "quaternion y",
+    "quaternion z",
+    "surge velocity u",
+    "sway velocity v",
+    "heave velocity w",
+    "roll rate p",
+    "pitch rate q",
+    "yaw rate r",
 ];
 
 /// Checks a state for divergence: any non-finite entry, a speed beyond 100 m/s or a rate
@@ -129,7 +140,12 @@ pub(crate) fn check(t: f64, y: &StateVector) -> Result<(), DynamicsError> {
             _ => f64::INFINITY,
         };
         if !v.is_finite() {
-            return Err(DynamicsError::Diverged { time_s: t, variable: NAMES[i], value: *v, reason: "not finite".into() });
+            return Err(DynamicsError::Diverged {
+                time_s: t,
+                variable: NAMES[i],
+                value: *v,
+                reason: "not finite".into(),
+            });
         }
         if v.abs() > bound {
             return Err(DynamicsError::Diverged {

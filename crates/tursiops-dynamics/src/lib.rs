@@ -30,5 +30,5 @@ mod state;
 pub use body::{BodyDynamics, DynamicsOptions};
 pub use error::DynamicsError;
 pub use integrators::{Integrator, IntegratorKind, OdeSystem, Rk4, SemiImplicitEuler, integrate};
-pub use simulator::Simulator;
+pub use simulator::{FreeBody, Simulator, kirchhoff_derivative};
 pub use state::{STATE_DIM, State, StateVector};

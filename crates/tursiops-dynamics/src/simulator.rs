@@ -86,7 +86,11 @@ impl<M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> OdeSystem for Simulato
 /// equations, `dx/dt = R v`, `dq/dt = q (0, omega) / 2`.
 #[inline]
 #[must_use]
-pub fn kirchhoff_derivative(dynamics: &BodyDynamics, state: &State, wrench: &Wrench) -> StateVector {
+pub fn kirchhoff_derivative(
+    dynamics: &BodyDynamics,
+    state: &State,
+    wrench: &Wrench,
+) -> StateVector {
     let y = &state.0;
     let v = state.linear_velocity();
     let w = state.angular_velocity();
@@ -104,4 +108,35 @@ pub fn kirchhoff_derivative(dynamics: &BodyDynamics, state: &State, wrench: &Wre
     d.fixed_rows_mut::<3>(7).copy_from(&dv);
     d.fixed_rows_mut::<3>(10).copy_from(&dw);
     d
+}
+
+/// A body coasting with no external force: the exact test problem of the Kirchhoff
+/// equations (kinetic energy and world-frame impulses are conserved).
+#[derive(Clone, Debug)]
+pub struct FreeBody {
+    /// The equations of motion.
+    pub dynamics: BodyDynamics,
+}
+
+impl OdeSystem for FreeBody {
+    #[inline]
+    fn derivative(&mut self, _t: f64, y: &StateVector) -> StateVector {
+        kirchhoff_derivative(&self.dynamics, &State(*y), &Wrench::zero())
+    }
+
+    fn planar(&self) -> bool {
+        self.dynamics.options().planar
+    }
+}
+
+impl BodyDynamics {
+    /// World-frame linear impulse `R p` and angular impulse about the world origin
+    /// `R h + x x R p` of a body in `state`; both are constant for a force-free body.
+    #[must_use]
+    pub fn world_impulse(&self, state: &State) -> (Vec3, Vec3) {
+        let (p, h) = self.momentum(&state.linear_velocity(), &state.angular_velocity());
+        let att = state.attitude();
+        let pw = att * p;
+        (pw, att * h + state.position().cross(&pw))
+    }
 }

@@ -16,7 +16,12 @@ pub struct State(pub StateVector);
 impl State {
     /// A state from its parts.
     #[must_use]
-    pub fn new(position_m: Vec3, attitude: UnitQuaternion<f64>, linear_m_s: Vec3, angular_rad_s: Vec3) -> State {
+    pub fn new(
+        position_m: Vec3,
+        attitude: UnitQuaternion<f64>,
+        linear_m_s: Vec3,
+        angular_rad_s: Vec3,
+    ) -> State {
         let q = attitude.quaternion();
         let mut y = StateVector::zeros();
         y.fixed_rows_mut::<3>(0).copy_from(&position_m);
@@ -32,7 +37,12 @@ impl State {
     /// At rest at the origin, level, heading along world x.
     #[must_use]
     pub fn rest() -> State {
-        State::new(Vec3::zeros(), UnitQuaternion::identity(), Vec3::zeros(), Vec3::zeros())
+        State::new(
+            Vec3::zeros(),
+            UnitQuaternion::identity(),
+            Vec3::zeros(),
+            Vec3::zeros(),
+        )
     }
 
     /// World position of the centre of mass, m.

@@ -13,7 +13,9 @@ pub enum GaitError {
         reason: String,
     },
     /// A commanded angle lies beyond the URDF joint limit.
-    #[error("joint `{joint}`: {what} of {value_deg:.3} deg is beyond the joint limit [{lower_deg:.3}, {upper_deg:.3}] deg")]
+    #[error(
+        "joint `{joint}`: {what} of {value_deg:.3} deg is beyond the joint limit [{lower_deg:.3}, {upper_deg:.3}] deg"
+    )]
     BeyondLimit {
         /// The joint.
         joint: String,

@@ -40,7 +40,10 @@ impl Pattern {
     /// Whether the pectoral fins oscillate in this pattern.
     #[must_use]
     pub fn uses_fins(self) -> bool {
-        matches!(self, Pattern::Flapping | Pattern::Swinging | Pattern::HeadAndFins)
+        matches!(
+            self,
+            Pattern::Flapping | Pattern::Swinging | Pattern::HeadAndFins
+        )
     }
 
     /// Whether the head is offset in this pattern.
@@ -109,9 +112,9 @@ pub struct GaitParams {
     pub pattern: Pattern,
     /// Turn direction of the fin asymmetry; `Right` mirrors the whole gait.
     pub direction: Direction,
-    /// Caudal beat frequency, Hz. Default 1.5 (calibrated).
+    /// Caudal beat frequency, Hz. Default 1.0 (calibrated).
     pub caudal_frequency_hz: f64,
-    /// Caudal beat amplitude, rad. Default 0.35 (20 deg, calibrated).
+    /// Caudal beat amplitude, rad. Default 0.2094 (12 deg, calibrated).
     pub caudal_amplitude_rad: f64,
     /// Pectoral fin frequency, Hz (the paper's swept parameter). Default 1.0.
     pub pectoral_frequency_hz: f64,
@@ -139,8 +142,8 @@ impl Default for GaitParams {
         GaitParams {
             pattern: Pattern::Straight,
             direction: Direction::Left,
-            caudal_frequency_hz: 1.5,
-            caudal_amplitude_rad: 0.35,
+            caudal_frequency_hz: 1.0,
+            caudal_amplitude_rad: 0.2094,
             pectoral_frequency_hz: 1.0,
             flap_amplitude_rad: 0.5,
             swing_amplitude_rad: 0.5,
@@ -200,13 +203,22 @@ pub fn common_period_s(frequencies_hz: &[f64]) -> f64 {
     fn gcd(a: u64, b: u64) -> u64 {
         if b == 0 { a } else { gcd(b, a % b) }
     }
-    let active: Vec<f64> = frequencies_hz.iter().copied().filter(|f| f.is_finite() && *f > 0.0).collect();
+    let active: Vec<f64> = frequencies_hz
+        .iter()
+        .copied()
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .collect();
     let Some(longest) = active.iter().map(|f| 1.0 / f).reduce(f64::max) else {
         return 1.0;
     };
-    let exact = active.iter().all(|f| ((f * 1000.0).round() - f * 1000.0).abs() < 1e-9);
+    let exact = active
+        .iter()
+        .all(|f| ((f * 1000.0).round() - f * 1000.0).abs() < 1e-9);
     if exact {
-        let g = active.iter().map(|f| (f * 1000.0).round() as u64).fold(0, gcd);
+        let g = active
+            .iter()
+            .map(|f| (f * 1000.0).round() as u64)
+            .fold(0, gcd);
         if g > 0 {
             let p = 1000.0 / g as f64;
             if p <= 10.0 * longest {
@@ -240,14 +252,26 @@ fn stroke_time(phase: f64, omega: f64) -> f64 {
 }
 
 #[inline]
-fn oscillation(t: f64, s: f64, ds: f64, amplitude: f64, bias: f64, freq: f64, phase0: f64) -> JointMotion {
+fn oscillation(
+    t: f64,
+    s: f64,
+    ds: f64,
+    amplitude: f64,
+    bias: f64,
+    freq: f64,
+    phase0: f64,
+) -> JointMotion {
     let omega = TAU * freq;
     let phase = omega * t + phase0;
     let (sin, cos) = phase.sin_cos();
     JointMotion {
         angle_rad: s * (amplitude * sin + bias),
         rate_rad_s: ds * (amplitude * sin + bias) + s * amplitude * omega * cos,
-        stroke_time_s: if amplitude > 0.0 { stroke_time(phase, omega) } else { f64::INFINITY },
+        stroke_time_s: if amplitude > 0.0 {
+            stroke_time(phase, omega)
+        } else {
+            f64::INFINITY
+        },
     }
 }
 
@@ -255,7 +279,11 @@ fn check_finite(key: &str, v: f64) -> Result<f64, GaitError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(GaitError::InvalidValue { key: key.into(), value: format!("{v}"), reason: "must be finite".into() })
+        Err(GaitError::InvalidValue {
+            key: key.into(),
+            value: format!("{v}"),
+            reason: "must be finite".into(),
+        })
     }
 }
 
@@ -275,7 +303,11 @@ fn check_non_negative(key: &str, v: f64) -> Result<f64, GaitError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(GaitError::InvalidValue { key: key.into(), value: format!("{v}"), reason: "must be finite and not negative".into() })
+        Err(GaitError::InvalidValue {
+            key: key.into(),
+            value: format!("{v}"),
+            reason: "must be finite and not negative".into(),
+        })
     }
 }
 
@@ -287,7 +319,11 @@ impl PatternGait {
     }
 
     /// As [`PatternGait::new`] with explicit joint names.
-    pub fn with_joints(robot: &Robot, params: GaitParams, names: &JointNames) -> Result<PatternGait, GaitError> {
+    pub fn with_joints(
+        robot: &Robot,
+        params: GaitParams,
+        names: &JointNames,
+    ) -> Result<PatternGait, GaitError> {
         let p = params;
         check_positive("caudal_frequency_hz", p.caudal_frequency_hz, 20.0)?;
         check_non_negative("caudal_amplitude_rad", p.caudal_amplitude_rad)?;
@@ -301,7 +337,13 @@ impl PatternGait {
         if p.pattern.uses_fins() {
             check_positive("pectoral_frequency_hz", p.pectoral_frequency_hz, 10.0)?;
         }
-        let find = |name: &str| robot.joints().iter().position(|j| j.name == name).map(JointId);
+        let find = |name: &str| {
+            robot
+                .joints()
+                .iter()
+                .position(|j| j.name == name)
+                .map(JointId)
+        };
         let need = |id: Option<JointId>, name: &str| {
             id.ok_or_else(|| GaitError::MissingJoint {
                 pattern: p.pattern.to_string(),
@@ -323,25 +365,31 @@ impl PatternGait {
         };
         let swing = [left_right_swing[inner], left_right_swing[outer]];
         let flap = [left_right_flap[inner], left_right_flap[outer]];
-        let limit_check = |id: JointId, what: &str, lo_val: f64, hi_val: f64| -> Result<(), GaitError> {
-            let joint = &robot.joints()[id.0];
-            if let Some((lo, hi)) = joint.limits_rad() {
-                for v in [lo_val, hi_val] {
-                    if v < lo - 1e-12 || v > hi + 1e-12 {
-                        return Err(GaitError::BeyondLimit {
-                            joint: joint.name.clone(),
-                            what: what.into(),
-                            value_deg: v.to_degrees(),
-                            lower_deg: lo.to_degrees(),
-                            upper_deg: hi.to_degrees(),
-                        });
+        let limit_check =
+            |id: JointId, what: &str, lo_val: f64, hi_val: f64| -> Result<(), GaitError> {
+                let joint = &robot.joints()[id.0];
+                if let Some((lo, hi)) = joint.limits_rad() {
+                    for v in [lo_val, hi_val] {
+                        if v < lo - 1e-12 || v > hi + 1e-12 {
+                            return Err(GaitError::BeyondLimit {
+                                joint: joint.name.clone(),
+                                what: what.into(),
+                                value_deg: v.to_degrees(),
+                                lower_deg: lo.to_degrees(),
+                                upper_deg: hi.to_degrees(),
+                            });
+                        }
                     }
                 }
-            }
-            Ok(())
-        };
+                Ok(())
+            };
         let c = need(caudal, &names.caudal)?;
-        limit_check(c, "caudal amplitude", -p.caudal_amplitude_rad, p.caudal_amplitude_rad)?;
+        limit_check(
+            c,
+            "caudal amplitude",
+            -p.caudal_amplitude_rad,
+            p.caudal_amplitude_rad,
+        )?;
         if p.pattern.uses_head() {
             let h = need(head_yaw, &names.head_yaw)?;
             let off = mirror * p.head_offset_rad;
@@ -351,18 +399,28 @@ impl PatternGait {
             Pattern::Flapping | Pattern::HeadAndFins => {
                 for (k, id) in flap.iter().enumerate() {
                     let name = &names.flap[if k == 0 { inner } else { outer }];
-                    let a = p.flap_amplitude_rad * if k == 0 { 1.0 } else { p.outer_amplitude_ratio };
+                    let a =
+                        p.flap_amplitude_rad * if k == 0 { 1.0 } else { p.outer_amplitude_ratio };
                     limit_check(need(*id, name)?, "flap amplitude", -a, a)?;
                 }
                 if p.swing_bias_rad != 0.0 {
                     let name = &names.swing[inner];
-                    limit_check(need(swing[0], name)?, "swing bias", p.swing_bias_rad, p.swing_bias_rad)?;
+                    limit_check(
+                        need(swing[0], name)?,
+                        "swing bias",
+                        p.swing_bias_rad,
+                        p.swing_bias_rad,
+                    )?;
                 }
             }
             Pattern::Swinging => {
                 for (k, id) in swing.iter().enumerate() {
                     let name = &names.swing[if k == 0 { inner } else { outer }];
-                    let (a, b) = if k == 0 { (p.swing_amplitude_rad, p.swing_bias_rad) } else { (p.swing_amplitude_rad * p.outer_amplitude_ratio, 0.0) };
+                    let (a, b) = if k == 0 {
+                        (p.swing_amplitude_rad, p.swing_bias_rad)
+                    } else {
+                        (p.swing_amplitude_rad * p.outer_amplitude_ratio, 0.0)
+                    };
                     limit_check(need(*id, name)?, "swing amplitude + bias", b - a, b + a)?;
                 }
             }
@@ -373,7 +431,15 @@ impl PatternGait {
         } else {
             1.0 / p.caudal_frequency_hz
         };
-        Ok(PatternGait { params: p, caudal, head_yaw, swing, flap, mirror, period_s })
+        Ok(PatternGait {
+            params: p,
+            caudal,
+            head_yaw,
+            swing,
+            flap,
+            mirror,
+            period_s,
+        })
     }
 
     /// The parameters.
@@ -396,7 +462,18 @@ impl JointTrajectory for PatternGait {
                 *slot = m;
             }
         };
-        set(self.caudal, oscillation(t, s, ds, p.caudal_amplitude_rad, 0.0, p.caudal_frequency_hz, 0.0));
+        set(
+            self.caudal,
+            oscillation(
+                t,
+                s,
+                ds,
+                p.caudal_amplitude_rad,
+                0.0,
+                p.caudal_frequency_hz,
+                0.0,
+            ),
+        );
         if p.pattern.uses_head() {
             let h = self.mirror * p.head_offset_rad;
             set(
@@ -412,15 +489,46 @@ impl JointTrajectory for PatternGait {
         let ratio = p.outer_amplitude_ratio;
         match p.pattern {
             Pattern::Flapping | Pattern::HeadAndFins => {
-                set(self.flap[0], oscillation(t, s, ds, p.flap_amplitude_rad, 0.0, f, 0.0));
-                set(self.flap[1], oscillation(t, s, ds, ratio * p.flap_amplitude_rad, 0.0, f, -p.pectoral_phase_rad));
+                set(
+                    self.flap[0],
+                    oscillation(t, s, ds, p.flap_amplitude_rad, 0.0, f, 0.0),
+                );
+                set(
+                    self.flap[1],
+                    oscillation(
+                        t,
+                        s,
+                        ds,
+                        ratio * p.flap_amplitude_rad,
+                        0.0,
+                        f,
+                        -p.pectoral_phase_rad,
+                    ),
+                );
                 if p.swing_bias_rad != 0.0 {
-                    set(self.swing[0], oscillation(t, s, ds, 0.0, p.swing_bias_rad, f, 0.0));
+                    set(
+                        self.swing[0],
+                        oscillation(t, s, ds, 0.0, p.swing_bias_rad, f, 0.0),
+                    );
                 }
             }
             Pattern::Swinging => {
-                set(self.swing[0], oscillation(t, s, ds, p.swing_amplitude_rad, p.swing_bias_rad, f, 0.0));
-                set(self.swing[1], oscillation(t, s, ds, ratio * p.swing_amplitude_rad, 0.0, f, -p.pectoral_phase_rad));
+                set(
+                    self.swing[0],
+                    oscillation(t, s, ds, p.swing_amplitude_rad, p.swing_bias_rad, f, 0.0),
+                );
+                set(
+                    self.swing[1],
+                    oscillation(
+                        t,
+                        s,
+                        ds,
+                        ratio * p.swing_amplitude_rad,
+                        0.0,
+                        f,
+                        -p.pectoral_phase_rad,
+                    ),
+                );
             }
             Pattern::Straight | Pattern::HeadOffset => {}
         }

@@ -143,11 +143,19 @@ struct FinForces {
 
 impl QuasiSteady {
     #[inline]
-    fn fin(&self, surface: &Surface, k: &ElementKinematics, v: Vec3, rho: f64, nu: f64) -> FinForces {
+    fn fin(
+        &self,
+        surface: &Surface,
+        k: &ElementKinematics,
+        v: Vec3,
+        rho: f64,
+        nu: f64,
+    ) -> FinForces {
         let speed = v.norm();
         let s = surface.area_m2;
         // Drag opposes the fin's velocity (eqs. 6, 10, 19, 25 corrected).
-        let drag = -drag_coefficient(rho, s, surface.reynolds_length_m, nu, speed) * self.drag_scale * v;
+        let drag =
+            -drag_coefficient(rho, s, surface.reynolds_length_m, nu, speed) * self.drag_scale * v;
         // Lift: perpendicular to the inflow, in the plane of n and the inflow, on the
         // pressure side (eqs. 11-14 corrected).
         let inflow = match self.lift_inflow {
@@ -168,7 +176,9 @@ impl QuasiSteady {
                 let dir = -cos_nv.signum() * perp / pn;
                 let wagner = if surface.role == SurfaceRole::Pectoral {
                     match self.wagner_time {
-                        WagnerTime::Semichords => wagner_factor(2.0 * u * k.stroke_time_s / surface.chord_m),
+                        WagnerTime::Semichords => {
+                            wagner_factor(2.0 * u * k.stroke_time_s / surface.chord_m)
+                        }
                         WagnerTime::Paper => wagner_factor(u * k.stroke_time_s),
                         WagnerTime::Off => 1.0,
                     }
@@ -178,7 +188,9 @@ impl QuasiSteady {
                 let ar = surface.aspect_ratio;
                 let tau = std::f64::consts::TAU;
                 let magnitude = match self.lift_law {
-                    LiftLaw::ThinWing => 0.5 * rho * s * u2 * tau * sin_a * ar / (ar + 2.0) * wagner,
+                    LiftLaw::ThinWing => {
+                        0.5 * rho * s * u2 * tau * sin_a * ar / (ar + 2.0) * wagner
+                    }
                     LiftLaw::FlatPlate => 0.5 * rho * s * u2 * tau * sin_a * pn * wagner,
                     LiftLaw::PaperEq5 => {
                         if surface.role == SurfaceRole::Caudal {
@@ -208,7 +220,11 @@ impl QuasiSteady {
         } else {
             Vec3::zeros()
         };
-        FinForces { lift, drag, pressure }
+        FinForces {
+            lift,
+            drag,
+            pressure,
+        }
     }
 
     /// Evaluates every component and hands it to `sink`; generic so that the total is
@@ -237,13 +253,22 @@ impl QuasiSteady {
                 HeadVelocity::Body => body.linear_velocity_m_s,
             };
             let c = drag_coefficient(rho, head.area_m2, head.reynolds_length_m, nu, v.norm());
-            sink("head_drag", Wrench::at_point(-c * self.drag_scale * v, k.position_m));
+            sink(
+                "head_drag",
+                Wrench::at_point(-c * self.drag_scale * v, k.position_m),
+            );
         }
         // Body drag at the centre of mass, eqs. 31-32, with the wetted area S.
         let v = body.linear_velocity_m_s;
         let b = &robot.body;
         let c = drag_coefficient(rho, b.wetted_area_m2, b.length_m, nu, v.norm());
-        sink("body_drag", Wrench { force: -c * self.drag_scale * v, torque: Vec3::zeros() });
+        sink(
+            "body_drag",
+            Wrench {
+                force: -c * self.drag_scale * v,
+                torque: Vec3::zeros(),
+            },
+        );
         // Moment damping, eq. 33: M = -K_D omega^2 sgn(omega), per axis.
         let w = body.angular_velocity_rad_s;
         let kd = self.moment_damping_n_m_s2;
@@ -251,7 +276,11 @@ impl QuasiSteady {
             "moment_damping",
             Wrench {
                 force: Vec3::zeros(),
-                torque: Vec3::new(-kd.x * w.x * w.x.abs(), -kd.y * w.y * w.y.abs(), -kd.z * w.z * w.z.abs()),
+                torque: Vec3::new(
+                    -kd.x * w.x * w.x.abs(),
+                    -kd.y * w.y * w.y.abs(),
+                    -kd.z * w.z * w.z.abs(),
+                ),
             },
         );
     }
@@ -260,8 +289,12 @@ impl QuasiSteady {
 fn labels(s: &Surface) -> (&'static str, &'static str, &'static str) {
     match (s.role, s.side) {
         (SurfaceRole::Caudal, _) => ("caudal_lift", "caudal_drag", "caudal_pressure"),
-        (SurfaceRole::Pectoral, Some(Side::Left)) => ("pectoral_left_lift", "pectoral_left_drag", ""),
-        (SurfaceRole::Pectoral, Some(Side::Right)) => ("pectoral_right_lift", "pectoral_right_drag", ""),
+        (SurfaceRole::Pectoral, Some(Side::Left)) => {
+            ("pectoral_left_lift", "pectoral_left_drag", "")
+        }
+        (SurfaceRole::Pectoral, Some(Side::Right)) => {
+            ("pectoral_right_lift", "pectoral_right_drag", "")
+        }
         (SurfaceRole::Pectoral, None) => ("pectoral_lift", "pectoral_drag", ""),
         (SurfaceRole::Dorsal, _) => ("dorsal_lift", "dorsal_drag", ""),
     }

@@ -21,7 +21,9 @@ use tursiops_robot::Vec3;
 use crate::error::HydroError;
 use crate::hydrostatics::Hydrostatics;
 use crate::model::{Composite, ForceModel};
-use crate::quasi_steady::{HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime};
+use crate::quasi_steady::{
+    HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime,
+};
 
 /// A parsed model file.
 #[derive(Clone, Debug, Deserialize)]
@@ -134,7 +136,10 @@ impl ModelSpec {
 
     /// The compiled-in paper model (`models/paper-quasi-steady.toml`).
     pub fn paper() -> Result<ModelSpec, HydroError> {
-        ModelSpec::from_toml(crate::PAPER_MODEL, Path::new("models/paper-quasi-steady.toml"))
+        ModelSpec::from_toml(
+            crate::PAPER_MODEL,
+            Path::new("models/paper-quasi-steady.toml"),
+        )
     }
 
     /// No forces at all (`--model none`).
@@ -196,7 +201,11 @@ impl ModelSpec {
                 }
                 ComponentSpec::Hydrostatics(_) => {
                     if !(mass_kg.is_finite() && mass_kg >= 0.0) {
-                        return Err(self.invalid("mass_kg", mass_kg, "must be finite and not negative"));
+                        return Err(self.invalid(
+                            "mass_kg",
+                            mass_kg,
+                            "must be finite and not negative",
+                        ));
                     }
                     parts.push(Box::new(Hydrostatics { mass_kg }));
                 }

@@ -30,7 +30,9 @@ pub fn fit_circle(x: &[f64], y: &[f64]) -> Option<Circle> {
     let nf = n as f64;
     let mx = x[..n].iter().sum::<f64>() / nf;
     let my = y[..n].iter().sum::<f64>() / nf;
-    let z: Vec<f64> = (0..n).map(|i| (x[i] - mx).powi(2) + (y[i] - my).powi(2)).collect();
+    let z: Vec<f64> = (0..n)
+        .map(|i| (x[i] - mx).powi(2) + (y[i] - my).powi(2))
+        .collect();
     let zm = z.iter().sum::<f64>() / nf;
     if zm <= 0.0 {
         return None;
@@ -46,11 +48,25 @@ pub fn fit_circle(x: &[f64], y: &[f64]) -> Option<Circle> {
     let (a1, a2, a3) = (v[(0, 2)] / z0, v[(1, 2)], v[(2, 2)]);
     let a4 = -zm * a1;
     if a1.abs() < 1e-300 {
-        return Some(Circle { cx: f64::NAN, cy: f64::NAN, radius: f64::INFINITY, rms_residual: 0.0 });
+        return Some(Circle {
+            cx: f64::NAN,
+            cy: f64::NAN,
+            radius: f64::INFINITY,
+            rms_residual: 0.0,
+        });
     }
     let cx = -a2 / (2.0 * a1) + mx;
     let cy = -a3 / (2.0 * a1) + my;
     let radius = (a2 * a2 + a3 * a3 - 4.0 * a1 * a4).sqrt() / (2.0 * a1.abs());
-    let rms = ((0..n).map(|i| ((x[i] - cx).hypot(y[i] - cy) - radius).powi(2)).sum::<f64>() / nf).sqrt();
-    Some(Circle { cx, cy, radius, rms_residual: rms })
+    let rms = ((0..n)
+        .map(|i| ((x[i] - cx).hypot(y[i] - cy) - radius).powi(2))
+        .sum::<f64>()
+        / nf)
+        .sqrt();
+    Some(Circle {
+        cx,
+        cy,
+        radius,
+        rms_residual: rms,
+    })
 }

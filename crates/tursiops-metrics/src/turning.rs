@@ -26,7 +26,9 @@ pub struct MetricsOptions {
     pub body_length_m: f64,
     /// Absolute tolerance on the change of the cycle-mean yaw rate, rad/s. Default 1e-3.
     pub tolerance_rad_s: f64,
-    /// Relative tolerance on that change. Default 0.005.
+    /// Absolute tolerance on the change of the cycle-mean speed, m/s. Default 1e-3.
+    pub speed_tolerance_m_s: f64,
+    /// Relative tolerance on both changes. Default 0.005.
     pub relative_tolerance: f64,
     /// Consecutive cycles that must stay within tolerance. Default 3.
     pub stable_cycles: usize,
@@ -40,6 +42,7 @@ impl MetricsOptions {
             period_s,
             body_length_m,
             tolerance_rad_s: 1e-3,
+            speed_tolerance_m_s: 1e-3,
             relative_tolerance: 0.005,
             stable_cycles: 3,
         }
@@ -112,29 +115,44 @@ fn interp(t: &[f64], v: &[f64], at: f64) -> f64 {
 }
 
 /// Computes the turning metrics of `path` (see the crate documentation).
-pub fn turning_metrics(path: &Path2<'_>, opts: &MetricsOptions) -> Result<TurningMetrics, MetricsError> {
+pub fn turning_metrics(
+    path: &Path2<'_>,
+    opts: &MetricsOptions,
+) -> Result<TurningMetrics, MetricsError> {
     let n = path.t.len();
     if path.x.len() != n || path.y.len() != n || path.yaw.is_some_and(|y| y.len() != n) {
         return Err(MetricsError::Input("columns have different lengths".into()));
     }
     if n < 3 {
-        return Err(MetricsError::Input(format!("{n} samples; at least 3 are needed")));
+        return Err(MetricsError::Input(format!(
+            "{n} samples; at least 3 are needed"
+        )));
     }
     if !(opts.period_s.is_finite() && opts.period_s > 0.0) {
-        return Err(MetricsError::Input(format!("period {} s must be positive", opts.period_s)));
+        return Err(MetricsError::Input(format!(
+            "period {} s must be positive",
+            opts.period_s
+        )));
     }
     for (name, col) in [("t", path.t), ("x", path.x), ("y", path.y)] {
         if let Some(i) = col.iter().position(|v| !v.is_finite()) {
-            return Err(MetricsError::Input(format!("column {name}, row {i}: not a finite number")));
+            return Err(MetricsError::Input(format!(
+                "column {name}, row {i}: not a finite number"
+            )));
         }
     }
     if let Some(i) = path.t.windows(2).position(|w| w[1] <= w[0]) {
-        return Err(MetricsError::Input(format!("time is not strictly increasing at row {}", i + 1)));
+        return Err(MetricsError::Input(format!(
+            "time is not strictly increasing at row {}",
+            i + 1
+        )));
     }
     let heading: Vec<f64> = match path.yaw {
         Some(yaw) => {
             if let Some(i) = yaw.iter().position(|v| !v.is_finite()) {
-                return Err(MetricsError::Input(format!("column yaw, row {i}: not a finite number")));
+                return Err(MetricsError::Input(format!(
+                    "column yaw, row {i}: not a finite number"
+                )));
             }
             unwrap_angles(yaw)
         }
@@ -158,12 +176,42 @@ pub fn turning_metrics(path: &Path2<'_>, opts: &MetricsOptions) -> Result<Turnin
             opts.period_s
         )));
     }
-    let bounds: Vec<f64> = (0..=cycles).map(|k| t0 + k as f64 * opts.period_s).collect();
-    let psi: Vec<f64> = bounds.iter().map(|&b| interp(path.t, &heading, b)).collect();
-    let means: Vec<f64> = psi.windows(2).map(|w| (w[1] - w[0]) / opts.period_s).collect();
+    let bounds: Vec<f64> = (0..=cycles)
+        .map(|k| t0 + k as f64 * opts.period_s)
+        .collect();
+    let psi: Vec<f64> = bounds
+        .iter()
+        .map(|&b| interp(path.t, &heading, b))
+        .collect();
+    let means: Vec<f64> = psi
+        .windows(2)
+        .map(|w| (w[1] - w[0]) / opts.period_s)
+        .collect();
+    // Cycle-mean speeds: path length within each cycle over the period.
+    let speeds: Vec<f64> = bounds
+        .windows(2)
+        .map(|b| {
+            let lo = path.t.partition_point(|&s| s < b[0]);
+            let hi = path.t.partition_point(|&s| s <= b[1]);
+            let mut len = 0.0;
+            for i in lo + 1..hi {
+                len += (path.x[i] - path.x[i - 1]).hypot(path.y[i] - path.y[i - 1]);
+            }
+            len / opts.period_s
+        })
+        .collect();
+    // A cycle is steady when both its mean yaw rate and its mean speed differ from the
+    // previous cycle's by less than the tolerance.
     let stable = |k: usize| {
         let d = (means[k] - means[k - 1]).abs();
-        d <= opts.tolerance_rad_s.max(opts.relative_tolerance * means[k].abs())
+        let ds = (speeds[k] - speeds[k - 1]).abs();
+        d <= opts
+            .tolerance_rad_s
+            .max(opts.relative_tolerance * means[k].abs())
+            && ds
+                <= opts
+                    .speed_tolerance_m_s
+                    .max(opts.relative_tolerance * speeds[k].abs())
     };
     let need = opts.stable_cycles.max(1);
     let mut start = None;
@@ -182,12 +230,28 @@ pub fn turning_metrics(path: &Path2<'_>, opts: &MetricsOptions) -> Result<Turnin
     let hi = path.t.partition_point(|&s| s <= tb);
     let xs = &path.x[lo..hi];
     let ys = &path.y[lo..hi];
-    let length: f64 = xs.windows(2).zip(ys.windows(2)).map(|(a, b)| (a[1] - a[0]).hypot(b[1] - b[0])).sum();
+    let length: f64 = xs
+        .windows(2)
+        .zip(ys.windows(2))
+        .map(|(a, b)| (a[1] - a[0]).hypot(b[1] - b[0]))
+        .sum();
     let dt = path.t[hi - 1] - path.t[lo];
     let speed = if dt > 0.0 { length / dt } else { 0.0 };
-    let circle = fit_circle(xs, ys);
+    // A path whose heading changes by less than 1e-6 rad over the window, or whose fitted
+    // radius exceeds 1e4 times its own extent, is straight: the radius is infinite.
+    let turned = (psi[cycles] - psi[first]).abs();
+    let extent = (xs[xs.len() - 1] - xs[0])
+        .hypot(ys[ys.len() - 1] - ys[0])
+        .max(length / 2.0);
+    let circle = if turned < 1e-6 {
+        None
+    } else {
+        fit_circle(xs, ys)
+    };
     let (radius, fit_rms, centre) = match circle {
-        Some(c) if c.radius.is_finite() => (c.radius, c.rms_residual, [c.cx, c.cy]),
+        Some(c) if c.radius.is_finite() && c.radius < 1e4 * extent.max(1e-9) => {
+            (c.radius, c.rms_residual, [c.cx, c.cy])
+        }
         _ => (f64::INFINITY, 0.0, [f64::NAN, f64::NAN]),
     };
     Ok(TurningMetrics {

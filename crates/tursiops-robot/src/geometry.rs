@@ -7,8 +7,8 @@ use nalgebra::Point3;
 use parry3d_f64::math::Vector as PVec;
 use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, Shape};
 
-use crate::robot::Robot;
 use crate::Vec3;
+use crate::robot::Robot;
 
 /// Volume, centroid and areas derived from the collision geometry in the rest pose.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,17 +47,26 @@ impl Robot {
                     }
                     urdf_rs::Geometry::Sphere { radius } => {
                         let s = Ball::new(radius);
-                        (s.mass_properties(1.0), std::f64::consts::PI * radius * radius)
+                        (
+                            s.mass_properties(1.0),
+                            std::f64::consts::PI * radius * radius,
+                        )
                     }
                     urdf_rs::Geometry::Cylinder { radius, length } => {
                         // parry's cylinder axis is y, URDF's is z; volume and centroid
                         // (at the origin) do not depend on the axis.
                         let s = Cylinder::new(length / 2.0, radius);
-                        (s.mass_properties(1.0), (2.0 * radius * length).max(std::f64::consts::PI * radius * radius))
+                        (
+                            s.mass_properties(1.0),
+                            (2.0 * radius * length).max(std::f64::consts::PI * radius * radius),
+                        )
                     }
                     urdf_rs::Geometry::Capsule { radius, length } => {
                         let s = Capsule::new_z(length / 2.0, radius);
-                        (s.mass_properties(1.0), 2.0 * radius * length + std::f64::consts::PI * radius * radius)
+                        (
+                            s.mass_properties(1.0),
+                            2.0 * radius * length + std::f64::consts::PI * radius * radius,
+                        )
                     }
                     urdf_rs::Geometry::Mesh { .. } => {
                         unsupported.push(link.name.clone());

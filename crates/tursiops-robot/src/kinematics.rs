@@ -8,8 +8,8 @@
 
 use nalgebra::{Matrix3, UnitQuaternion};
 
-use crate::robot::Robot;
 use crate::Vec3;
+use crate::robot::Robot;
 
 /// Angle, rate and stroke clock of one joint at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,7 +143,9 @@ impl Kinematics {
     pub fn update(&mut self, robot: &Robot, motions: &[JointMotion]) {
         let joints = robot.joints();
         for (i, link) in robot.links().iter().enumerate().skip(1) {
-            let Some(jid) = link.parent_joint else { continue };
+            let Some(jid) = link.parent_joint else {
+                continue;
+            };
             let joint = &joints[jid.0];
             let m = motions.get(jid.0).copied().unwrap_or_default();
             let p = self.frames[joint.parent.0];
@@ -159,7 +161,11 @@ impl Kinematics {
                 (p.omega, 0.0)
             };
             let vel = p.vel + p.omega.cross(&(origin - p.origin));
-            let own_stroke = if rate != 0.0 { m.stroke_time_s } else { f64::INFINITY };
+            let own_stroke = if rate != 0.0 {
+                m.stroke_time_s
+            } else {
+                f64::INFINITY
+            };
             self.frames[i] = LinkFrame {
                 rot,
                 origin,

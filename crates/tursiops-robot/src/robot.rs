@@ -534,10 +534,7 @@ impl Robot {
     }
 }
 
-fn build_tree(
-    robot: &urdf_rs::Robot,
-    path: &Path,
-) -> Result<(Vec<Link>, Vec<Joint>), RobotError> {
+fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joint>), RobotError> {
     let structure = |message: String| RobotError::Structure {
         path: path.to_path_buf(),
         message,
@@ -577,7 +574,10 @@ fn build_tree(
         .filter(|&i| parent_of[i].is_none())
         .collect();
     if roots.len() != 1 {
-        let names: Vec<&str> = roots.iter().map(|&i| robot.links[i].name.as_str()).collect();
+        let names: Vec<&str> = roots
+            .iter()
+            .map(|&i| robot.links[i].name.as_str())
+            .collect();
         return Err(structure(format!(
             "the URDF must be one tree with one root link; roots found: {names:?}"
         )));
@@ -608,13 +608,25 @@ fn build_tree(
         let key = |a: &str| format!("link `{}` {a}", l.name);
         let m = l.inertial.mass.value;
         if !(m.is_finite() && m >= 0.0) {
-            return Err(invalid(path, key("mass"), m, "must be finite and not negative"));
+            return Err(invalid(
+                path,
+                key("mass"),
+                m,
+                "must be finite and not negative",
+            ));
         }
         let i = &l.inertial.inertia;
-        let inertia = Mat3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        let inertia = Mat3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
         for (name, v) in [("ixx", i.ixx), ("iyy", i.iyy), ("izz", i.izz)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(invalid(path, key(name), v, "must be finite and not negative"));
+                return Err(invalid(
+                    path,
+                    key(name),
+                    v,
+                    "must be finite and not negative",
+                ));
             }
         }
         for (name, v) in [("ixy", i.ixy), ("ixz", i.ixz), ("iyz", i.iyz)] {
@@ -625,7 +637,12 @@ fn build_tree(
         let origin = pose(&l.inertial.origin);
         for (name, v) in l.inertial.origin.xyz.0.iter().zip(["x", "y", "z"]) {
             if !name.is_finite() {
-                return Err(invalid(path, key(&format!("inertial origin {v}")), *name, "must be finite"));
+                return Err(invalid(
+                    path,
+                    key(&format!("inertial origin {v}")),
+                    *name,
+                    "must be finite",
+                ));
             }
         }
         let r = origin.rotation.to_rotation_matrix();
@@ -662,7 +679,12 @@ fn build_tree(
             };
             let axis = Vector3::from(j.axis.xyz.0);
             if !axis.iter().all(|v| v.is_finite()) || axis.norm() < 1e-9 {
-                return Err(invalid(path, jkey("axis"), axis.norm(), "must be a finite non-zero vector"));
+                return Err(invalid(
+                    path,
+                    jkey("axis"),
+                    axis.norm(),
+                    "must be a finite non-zero vector",
+                ));
             }
             for v in j.origin.xyz.0.iter().chain(j.origin.rpy.0.iter()) {
                 if !v.is_finite() {

@@ -1,0 +1,150 @@
+//! The command-line contract of issue #2: run the real binary.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+use std::process::Command;
+
+fn tursiops(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tursiops"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = tursiops(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}: {out}"))
+}
+
+#[test]
+fn head_offset_turn_is_settled_left_and_mirrors() {
+    let left = json(&["simulate", "--pattern", "III", "--head-deg", "20", "--json"]);
+    let right = json(&[
+        "simulate",
+        "--pattern",
+        "III",
+        "--head-deg",
+        "-20",
+        "--json",
+    ]);
+    assert_eq!(left["settled"], true);
+    let (yl, yr) = (
+        left["yaw_rate_rad_s"].as_f64().unwrap(),
+        right["yaw_rate_rad_s"].as_f64().unwrap(),
+    );
+    let (rl, rr) = (
+        left["radius_m"].as_f64().unwrap(),
+        right["radius_m"].as_f64().unwrap(),
+    );
+    assert!(
+        yl > 0.0 && yl.is_finite() && rl.is_finite() && rl > 0.0,
+        "{left}"
+    );
+    assert!(((rl - rr) / rl).abs() < 1e-6, "radius {rl} vs {rr}");
+    assert!(((yl + yr) / yl).abs() < 1e-6, "yaw rate {yl} vs {yr}");
+    for key in [
+        "pattern",
+        "pectoral_frequency_hz",
+        "head_offset_deg",
+        "radius_bl",
+        "speed_m_s",
+        "transient_s",
+        "kinetic_energy_start_j",
+        "kinetic_energy_end_j",
+    ] {
+        assert!(left.get(key).is_some(), "missing {key}");
+    }
+}
+
+#[test]
+fn straight_swimming_does_not_turn() {
+    let v = json(&["simulate", "--pattern", "straight", "--json"]);
+    assert!(v["yaw_rate_rad_s"].as_f64().unwrap().abs() < 1e-9, "{v}");
+    assert!(v["speed_m_s"].as_f64().unwrap() > 0.05);
+    assert!(v["radius_m"].is_null());
+}
+
+#[test]
+fn robot_summary_reports_the_papers_tables() {
+    let v = json(&["robot", "--json"]);
+    assert!((v["mass_kg"].as_f64().unwrap() - 15.020).abs() < 1e-9);
+    let i = &v["inertia_kg_m2"];
+    for (k, want) in [0.363, 3.238, 3.266].iter().enumerate() {
+        assert!((i[k][k].as_f64().unwrap() - want).abs() < 1e-6);
+    }
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 7);
+    let yaw = joints.iter().find(|j| j["name"] == "head_yaw").unwrap();
+    assert!((yaw["upper_deg"].as_f64().unwrap() - 40.0).abs() < 1e-6);
+    let areas: Vec<f64> = v["surfaces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["area_m2"].as_f64().unwrap())
+        .collect();
+    assert_eq!(areas, vec![0.083, 0.020, 0.020]);
+}
+
+#[test]
+fn csv_output_is_written_with_a_header() {
+    let dir = std::env::temp_dir().join(format!("tursiops-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.csv");
+    let (code, _, err) = tursiops(&[
+        "simulate",
+        "--pattern",
+        "III",
+        "--head-deg",
+        "10",
+        "--duration",
+        "5",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("t_s,x_m,y_m,z_m,yaw_rad"));
+    assert_eq!(
+        text.lines().count(),
+        502,
+        "5 s at 100 Hz plus t = 0 and the header"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    for args in [
+        vec!["simulate", "--pattern", "III", "--head-deg", "60"],
+        vec!["simulate", "--dt", "0"],
+        vec!["simulate", "--dt", "abc"],
+        vec!["simulate", "--duration", "-5"],
+        vec!["simulate", "--pattern", "VII"],
+        vec!["simulate", "--pattern", "I", "--freq", "0"],
+        vec!["simulate", "--model", "no/such/model.toml"],
+        vec!["robot", "--robot", "no/such/robot.hydro.toml"],
+        vec![
+            "simulate",
+            "--pattern",
+            "straight",
+            "--dt",
+            "0.5",
+            "--duration",
+            "20",
+        ],
+    ] {
+        let (code, out, err) = tursiops(&args);
+        assert_eq!(code, 2, "{args:?}: {out} {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("tursiops: error: "), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    let (_, _, err) = tursiops(&["simulate", "--pattern", "III", "--head-deg", "60"]);
+    assert!(err.contains("head_yaw") && err.contains("40.000"), "{err}");
+}

@@ -1,0 +1,141 @@
+//! Gait kinematics: limits, ramp, mirror symmetry.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+use tursiops_gait::{Direction, GaitError, GaitParams, Pattern, PatternGait, common_period_s};
+use tursiops_robot::{JointMotion, JointTrajectory, Robot};
+
+fn sample(g: &PatternGait, r: &Robot, t: f64) -> Vec<JointMotion> {
+    let mut m = vec![JointMotion::default(); r.joints().len()];
+    g.sample(t, &mut m);
+    m
+}
+
+#[test]
+fn head_offset_past_the_joint_limit_is_an_error_naming_the_limit() {
+    let r = Robot::dolphin().unwrap();
+    let p = GaitParams {
+        pattern: Pattern::HeadOffset,
+        head_offset_rad: 60f64.to_radians(),
+        ..GaitParams::default()
+    };
+    let err = PatternGait::new(&r, p).unwrap_err();
+    assert!(matches!(err, GaitError::BeyondLimit { .. }));
+    let msg = err.to_string();
+    assert!(
+        msg.contains("head_yaw") && msg.contains("60.000") && msg.contains("[-40.000, 40.000]"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn motion_starts_smoothly_from_rest() {
+    let r = Robot::dolphin().unwrap();
+    let g = PatternGait::new(
+        &r,
+        GaitParams {
+            pattern: Pattern::HeadAndFins,
+            head_offset_rad: 0.5,
+            ..GaitParams::default()
+        },
+    )
+    .unwrap();
+    for m in sample(&g, &r, 0.0) {
+        assert_eq!((m.angle_rad, m.rate_rad_s), (0.0, 0.0));
+    }
+    // Rates are continuous: small steps give small changes.
+    let a = sample(&g, &r, 0.01);
+    for m in a {
+        assert!(
+            m.angle_rad.abs() < 1e-4 && m.rate_rad_s.abs() < 0.05,
+            "{m:?}"
+        );
+    }
+}
+
+#[test]
+fn rate_is_the_derivative_of_angle() {
+    let r = Robot::dolphin().unwrap();
+    for pattern in [Pattern::Flapping, Pattern::Swinging, Pattern::HeadAndFins] {
+        let g = PatternGait::new(
+            &r,
+            GaitParams {
+                pattern,
+                head_offset_rad: 0.3,
+                outer_amplitude_ratio: 0.5,
+                ..GaitParams::default()
+            },
+        )
+        .unwrap();
+        for t in [0.5, 1.3, 2.7, 10.1] {
+            let h = 1e-6;
+            let (a, p, m) = (
+                sample(&g, &r, t),
+                sample(&g, &r, t + h),
+                sample(&g, &r, t - h),
+            );
+            for j in 0..a.len() {
+                let fd = (p[j].angle_rad - m[j].angle_rad) / (2.0 * h);
+                assert!(
+                    (fd - a[j].rate_rad_s).abs() < 1e-6,
+                    "{pattern} joint {j} t {t}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn right_turn_gait_mirrors_left() {
+    let r = Robot::dolphin().unwrap();
+    let id = |s: &str| r.joint_id(s).unwrap().0;
+    let base = GaitParams {
+        pattern: Pattern::HeadAndFins,
+        head_offset_rad: 0.4,
+        outer_amplitude_ratio: 0.3,
+        ..GaitParams::default()
+    };
+    let l = PatternGait::new(&r, base).unwrap();
+    let rr = PatternGait::new(
+        &r,
+        GaitParams {
+            direction: Direction::Right,
+            ..base
+        },
+    )
+    .unwrap();
+    let (a, b) = (sample(&l, &r, 3.3), sample(&rr, &r, 3.3));
+    assert_eq!(a[id("head_yaw")].angle_rad, -b[id("head_yaw")].angle_rad);
+    assert_eq!(a[id("pectoral_left_flap")], b[id("pectoral_right_flap")]);
+    assert_eq!(a[id("pectoral_right_flap")], b[id("pectoral_left_flap")]);
+    assert_eq!(a[id("caudal")], b[id("caudal")]);
+}
+
+#[test]
+fn common_period_of_the_caudal_and_pectoral_beats() {
+    assert!((common_period_s(&[1.0, 1.5]) - 2.0).abs() < 1e-12);
+    assert!((common_period_s(&[1.0, 0.5]) - 2.0).abs() < 1e-12);
+    assert!((common_period_s(&[1.0, 2.0]) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn nan_and_negative_parameters_are_rejected() {
+    let r = Robot::dolphin().unwrap();
+    for p in [
+        GaitParams {
+            caudal_frequency_hz: f64::NAN,
+            ..GaitParams::default()
+        },
+        GaitParams {
+            caudal_amplitude_rad: -0.1,
+            ..GaitParams::default()
+        },
+        GaitParams {
+            pattern: Pattern::Flapping,
+            pectoral_frequency_hz: 0.0,
+            ..GaitParams::default()
+        },
+    ] {
+        assert!(PatternGait::new(&r, p).is_err());
+    }
+}

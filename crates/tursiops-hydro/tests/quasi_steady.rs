@@ -1,0 +1,228 @@
+//! Physics of the quasi-steady model at documented states.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+use nalgebra::UnitQuaternion;
+use tursiops_hydro::{
+    BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady, Wrench, drag_coefficient,
+    wagner_factor,
+};
+use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
+
+fn setup() -> (Robot, Kinematics) {
+    let r = Robot::dolphin().unwrap();
+    let k = Kinematics::new(&r);
+    (r, k)
+}
+
+fn eval(model: &dyn ForceModel, robot: &Robot, kin: &Kinematics, body: &BodyState) -> Wrench {
+    model.wrench(&ForceInput {
+        robot,
+        kinematics: kin,
+        body,
+        time_s: 0.0,
+    })
+}
+
+#[test]
+fn zero_velocity_and_still_fins_give_exactly_zero_wrench() {
+    let (r, k) = setup();
+    let w = eval(&QuasiSteady::default(), &r, &k, &BodyState::default());
+    assert_eq!(w, Wrench::zero());
+}
+
+#[test]
+fn drag_law_is_zero_at_zero_speed_and_finite_near_it() {
+    assert_eq!(drag_coefficient(1000.0, 0.1, 0.2, 1e-6, 0.0), 0.0);
+    for v in [1e-300, 1e-12, 1e-6, 1.0] {
+        let c = drag_coefficient(1000.0, 0.1, 0.2, 1e-6, v);
+        assert!(c.is_finite() && c >= 0.0 && (c * v).is_finite());
+    }
+}
+
+/// Body drag of eqs. 31-32 at u = 0.3 m/s, by hand:
+/// Re = L u / nu = 1.011 * 0.3 / 1e-6 = 303300; C_D = 15.4 Re^-0.4;
+/// F = 1/2 rho C_D u^2 S = 0.5 * 1000 * C_D * 0.09 * 0.735.
+#[test]
+fn body_drag_matches_eq31_by_hand() {
+    let (r, k) = setup();
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(0.3, 0.0, 0.0),
+        ..BodyState::default()
+    };
+    let mut got = None;
+    QuasiSteady::default().for_each_component(
+        &ForceInput {
+            robot: &r,
+            kinematics: &k,
+            body: &body,
+            time_s: 0.0,
+        },
+        &mut |name, w| {
+            if name == "body_drag" {
+                got = Some(w);
+            }
+        },
+    );
+    let cd = 15.4 * 303300f64.powf(-0.4);
+    let want = 0.5 * 1000.0 * cd * 0.09 * 0.735;
+    let w = got.unwrap();
+    assert!(
+        (w.force.x + want).abs() < 1e-9 * want,
+        "{} vs {}",
+        w.force.x,
+        -want
+    );
+    assert!(want > 3.0 && want < 3.5, "C_D {cd}, F {want}");
+}
+
+#[test]
+fn wagner_factor_starts_at_half_and_tends_to_one() {
+    assert!((wagner_factor(0.0) - 0.5).abs() < 1e-12);
+    assert!((wagner_factor(f64::INFINITY) - 1.0).abs() < 1e-12);
+    assert!(wagner_factor(10.0) > wagner_factor(1.0));
+}
+
+fn mirror_v(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, -v.y, v.z)
+}
+fn mirror_axial(v: Vec3) -> Vec3 {
+    Vec3::new(-v.x, v.y, -v.z)
+}
+
+/// Reflecting the state through the body's x-z plane reflects the wrench: forces as
+/// polar vectors, torques as axial vectors.
+#[test]
+fn reflected_state_gives_reflected_wrench() {
+    let r = Robot::dolphin().unwrap();
+    let model = ModelSpec::paper().unwrap().build(&r).unwrap();
+    let n = r.joints().len();
+    let id = |s: &str| r.joint_id(s).unwrap().0;
+    let mut m = vec![JointMotion::default(); n];
+    m[id("caudal")] = JointMotion {
+        angle_rad: 0.2,
+        rate_rad_s: 1.1,
+        stroke_time_s: 0.2,
+    };
+    m[id("head_yaw")] = JointMotion {
+        angle_rad: 0.3,
+        rate_rad_s: 0.0,
+        stroke_time_s: f64::INFINITY,
+    };
+    m[id("pectoral_left_flap")] = JointMotion {
+        angle_rad: 0.4,
+        rate_rad_s: -2.0,
+        stroke_time_s: 0.1,
+    };
+    m[id("pectoral_left_swing")] = JointMotion {
+        angle_rad: 0.1,
+        rate_rad_s: 0.5,
+        stroke_time_s: 0.3,
+    };
+    let mut mm = m.clone();
+    mm[id("head_yaw")].angle_rad = -0.3;
+    mm.swap(id("pectoral_left_flap"), id("pectoral_right_flap"));
+    mm.swap(id("pectoral_left_swing"), id("pectoral_right_swing"));
+    let mut k = Kinematics::new(&r);
+    let mut km = Kinematics::new(&r);
+    k.update(&r, &m);
+    km.update(&r, &mm);
+    let att = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
+    let (roll, pitch, yaw) = att.euler_angles();
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(0.3, 0.05, -0.02),
+        angular_velocity_rad_s: Vec3::new(0.1, 0.2, 0.3),
+        attitude: att,
+    };
+    let bm = BodyState {
+        linear_velocity_m_s: mirror_v(body.linear_velocity_m_s),
+        angular_velocity_rad_s: mirror_axial(body.angular_velocity_rad_s),
+        attitude: UnitQuaternion::from_euler_angles(-roll, pitch, -yaw),
+    };
+    let w = eval(&model, &r, &k, &body);
+    let wm = eval(&model, &r, &km, &bm);
+    assert!(
+        (mirror_v(w.force) - wm.force).norm() < 1e-12 * w.force.norm().max(1.0),
+        "{w:?} {wm:?}"
+    );
+    assert!(
+        (mirror_axial(w.torque) - wm.torque).norm() < 1e-12 * w.torque.norm().max(1.0),
+        "{w:?} {wm:?}"
+    );
+}
+
+/// Drag, pressure and damping take energy out of the fluid-body system: the power of each
+/// at the element's own velocity is never positive.
+#[test]
+fn dissipative_components_never_do_positive_work() {
+    let r = Robot::dolphin().unwrap();
+    let model = QuasiSteady::default();
+    let n = r.joints().len();
+    let mut seed = 12345u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    for _ in 0..500 {
+        let m: Vec<JointMotion> = (0..n)
+            .map(|_| JointMotion {
+                angle_rad: 0.5 * rnd(),
+                rate_rad_s: 3.0 * rnd(),
+                stroke_time_s: 0.5 * (rnd() + 1.0),
+            })
+            .collect();
+        let mut k = Kinematics::new(&r);
+        k.update(&r, &m);
+        let body = BodyState {
+            linear_velocity_m_s: Vec3::new(rnd(), rnd(), rnd()),
+            angular_velocity_rad_s: Vec3::new(rnd(), rnd(), rnd()),
+            attitude: UnitQuaternion::identity(),
+        };
+        let input = ForceInput {
+            robot: &r,
+            kinematics: &k,
+            body: &body,
+            time_s: 0.0,
+        };
+        // Components come per surface as lift, drag (and pressure for the caudal fin).
+        let mut current = 0usize;
+        let mut seen = 0usize;
+        model.for_each_component(&input, &mut |name, w| {
+            if name.ends_with("_lift") {
+                current = seen;
+                seen += 1;
+            }
+            let power = if name == "body_drag" {
+                w.force.dot(&body.linear_velocity_m_s)
+            } else if name == "moment_damping" {
+                w.torque.dot(&body.angular_velocity_rad_s)
+            } else if name.ends_with("_drag")
+                || name.ends_with("_pressure")
+                || name.ends_with("_lift")
+            {
+                let e = if name == "head_drag" {
+                    k.head.unwrap()
+                } else {
+                    k.surfaces[current]
+                };
+                let v = body.point_velocity(&e.position_m, &e.velocity_m_s);
+                if name.ends_with("_lift") {
+                    // Lift is perpendicular to the chordwise inflow, so it does no work on it.
+                    let inflow = v - e.span * e.span.dot(&v);
+                    assert!(
+                        w.force.dot(&inflow).abs() < 1e-9 * (1.0 + w.force.norm() * inflow.norm()),
+                        "{name}"
+                    );
+                    0.0
+                } else {
+                    w.force.dot(&v)
+                }
+            } else {
+                0.0
+            };
+            assert!(power <= 1e-12, "{name} does positive work {power}");
+        });
+    }
+}
