@@ -1,6 +1,6 @@
 use tursiops_dynamics::{
-    BodyDynamics, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator, State,
-    StateVector, integrate,
+    BodyDynamics, Dopri5, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator,
+    State, StateVector, integrate,
 };
 use tursiops_gait::{GaitParams, PatternGait};
 use tursiops_hydro::{ForceModel, ModelSpec};
@@ -89,6 +89,7 @@ pub struct Simulation {
     integrator: IntegratorKind,
     dynamics: DynamicsOptions,
     initial_twist: [f64; 6],
+    initial_heading_rad: f64,
     record_every: usize,
 }
 
@@ -114,6 +115,7 @@ impl Simulation {
             integrator: IntegratorKind::Rk4,
             dynamics: DynamicsOptions::default(),
             initial_twist: [0.0; 6],
+            initial_heading_rad: 0.0,
             record_every: 10,
         }
     }
@@ -172,6 +174,13 @@ impl Simulation {
     #[must_use]
     pub fn initial_twist(mut self, twist: [f64; 6]) -> Simulation {
         self.initial_twist = twist;
+        self
+    }
+
+    /// Initial heading (yaw) in the world frame, rad; default 0 (along world x).
+    #[must_use]
+    pub fn initial_heading_rad(mut self, psi: f64) -> Simulation {
+        self.initial_heading_rad = psi;
         self
     }
 
@@ -245,12 +254,16 @@ impl Simulation {
             ang.x = 0.0;
             ang.y = 0.0;
         }
-        let state = State::new(
-            Vec3::zeros(),
-            nalgebra::UnitQuaternion::identity(),
-            lin,
-            ang,
-        );
+        if !self.initial_heading_rad.is_finite() {
+            return Err(invalid(
+                "initial_heading_rad",
+                self.initial_heading_rad,
+                "must be finite",
+            ));
+        }
+        let heading =
+            nalgebra::UnitQuaternion::from_axis_angle(&Vec3::z_axis(), self.initial_heading_rad);
+        let state = State::new(Vec3::zeros(), heading, lin, ang);
         let e0 = dynamics.kinetic_energy(&lin, &ang);
         let steps = (self.duration_s / self.dt_s).round() as usize;
         let every = self.record_every;
@@ -292,6 +305,20 @@ impl Simulation {
                 steps,
                 &mut record,
             )?,
+            IntegratorKind::Dopri5 { rtol, atol } => {
+                // Output at every record interval, hit exactly; the steps in between are
+                // chosen by the error control.
+                let dt_out = self.dt_s * every as f64;
+                let n = (self.duration_s / dt_out).round().max(1.0) as usize;
+                let mut dopri = Dopri5 {
+                    rtol,
+                    atol,
+                    ..Dopri5::default()
+                };
+                dopri.integrate(&mut sim, &mut y, 0.0, dt_out, n, |k, t, y| {
+                    record(k * every, t, y)
+                })?
+            }
         }
         let final_state = State(y);
         let e1 = dynamics.kinetic_energy(

@@ -129,6 +129,22 @@ pub struct GaitArgs {
     /// Integrator.
     #[arg(long, value_enum, default_value = "rk4")]
     pub integrator: IntegratorArg,
+    /// Relative tolerance of the adaptive integrator (dopri5).
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = 1e-8,
+        allow_negative_numbers = true
+    )]
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive integrator (dopri5).
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = 1e-10,
+        allow_negative_numbers = true
+    )]
+    pub atol: f64,
     /// Restrict the motion to the horizontal plane (the paper's eq. 50).
     #[arg(long)]
     pub planar: bool,

@@ -136,12 +136,18 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<Case> {
     }
     // Validate the gait against the robot now, so errors name the flags' values.
     tursiops::PatternGait::new(&robot, params)?;
+    positive("--rtol", a.rtol)?;
+    positive("--atol", a.atol)?;
     let (integrator, integrator_name) = match a.integrator {
         IntegratorArg::Rk4 => (IntegratorKind::Rk4, "rk4"),
         IntegratorArg::Euler => (IntegratorKind::Euler, "euler"),
-        IntegratorArg::Dopri5 => {
-            bail!("--integrator dopri5: not implemented yet (issue #4); use rk4 or euler")
-        }
+        IntegratorArg::Dopri5 => (
+            IntegratorKind::Dopri5 {
+                rtol: a.rtol,
+                atol: a.atol,
+            },
+            "dopri5",
+        ),
         IntegratorArg::Rapier => bail!(
             "--integrator rapier: the rapier backend is not implemented yet (issue #4); use rk4 or euler"
         ),

@@ -83,7 +83,7 @@ impl Integrator for SemiImplicitEuler {
 }
 
 #[inline]
-fn finish<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
+pub(crate) fn finish<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
     if sys.planar() {
         // Hold heave, roll and pitch: z, the quaternion's x/y parts, w, p, q.
         y[2] = 0.0;
@@ -102,13 +102,21 @@ fn finish<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
 }
 
 /// The integrators selectable by name (CLI `--integrator`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum IntegratorKind {
     /// [`Rk4`].
     #[default]
     Rk4,
     /// [`SemiImplicitEuler`].
     Euler,
+    /// Adaptive [`Dopri5`](crate::Dopri5) with these tolerances; output at every record
+    /// interval, hit exactly.
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
 }
 
 /// Bounds beyond which a state is said to have diverged.

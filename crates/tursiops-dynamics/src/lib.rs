@@ -22,12 +22,14 @@
 //! ```
 
 mod body;
+mod dopri5;
 mod error;
 mod integrators;
 mod simulator;
 mod state;
 
 pub use body::{BodyDynamics, DynamicsOptions};
+pub use dopri5::Dopri5;
 pub use error::DynamicsError;
 pub use integrators::{Integrator, IntegratorKind, OdeSystem, Rk4, SemiImplicitEuler, integrate};
 pub use simulator::{FreeBody, Simulator, kirchhoff_derivative};
