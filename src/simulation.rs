@@ -2,7 +2,7 @@ use tursiops_dynamics::{
     BodyDynamics, Dopri5, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator,
     State, StateVector, integrate,
 };
-use tursiops_gait::{GaitParams, PatternGait};
+use tursiops_gait::{GaitParams, JointNames, PatternGait};
 use tursiops_hydro::{ForceModel, ModelSpec};
 use tursiops_metrics::{MetricsOptions, Path2, TurningMetrics, turning_metrics};
 use tursiops_robot::{JointTrajectory, Robot, Vec3};
@@ -83,6 +83,7 @@ pub struct Simulation {
     robot: Robot,
     model: Box<dyn ForceModel>,
     gait: GaitParams,
+    joint_names: JointNames,
     custom_gait: Option<Box<dyn JointTrajectory>>,
     duration_s: f64,
     dt_s: f64,
@@ -94,12 +95,18 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// The embedded dolphin under the embedded paper model, straight gait, 60 s at 1 ms
-    /// with RK4, 6-DOF.
+    /// The embedded dolphin under the embedded paper model, straight gait, 120 s at 1 ms
+    /// with RK4, in the paper's planar mode (eq. 50: surge, sway, yaw) with the Munk
+    /// moment. Use [`dynamics`](Simulation::dynamics) for the full 6-DOF motion.
     pub fn dolphin() -> Result<Simulation, Error> {
         let robot = Robot::dolphin()?;
         let model = ModelSpec::paper()?.build(&robot)?;
-        Ok(Simulation::new(robot, Box::new(model)))
+        Ok(
+            Simulation::new(robot, Box::new(model)).dynamics(DynamicsOptions {
+                munk_moment: true,
+                planar: true,
+            }),
+        )
     }
 
     /// A simulation of `robot` under `model` with the default settings.
@@ -109,8 +116,9 @@ impl Simulation {
             robot,
             model,
             gait: GaitParams::default(),
+            joint_names: JointNames::default(),
             custom_gait: None,
-            duration_s: 60.0,
+            duration_s: 120.0,
             dt_s: 1e-3,
             integrator: IntegratorKind::Rk4,
             dynamics: DynamicsOptions::default(),
@@ -135,6 +143,13 @@ impl Simulation {
         self
     }
 
+    /// Names of the joints the pattern drives (default: the dolphin's).
+    #[must_use]
+    pub fn joint_names(mut self, names: JointNames) -> Simulation {
+        self.joint_names = names;
+        self
+    }
+
     /// Uses any joint trajectory as the gait.
     #[must_use]
     pub fn custom_gait(mut self, gait: Box<dyn JointTrajectory>) -> Simulation {
@@ -142,7 +157,7 @@ impl Simulation {
         self
     }
 
-    /// Simulated duration, s (default 60).
+    /// Simulated duration, s (default 120).
     #[must_use]
     pub fn duration_s(mut self, d: f64) -> Simulation {
         self.duration_s = d;
@@ -241,7 +256,7 @@ impl Simulation {
         let gait: &dyn JointTrajectory = match &self.custom_gait {
             Some(g) => g.as_ref(),
             None => {
-                pattern_gait = PatternGait::new(&self.robot, self.gait)?;
+                pattern_gait = PatternGait::with_joints(&self.robot, self.gait, &self.joint_names)?;
                 &pattern_gait
             }
         };

@@ -19,6 +19,56 @@ pub enum Command {
     Robot(RobotArgs),
     /// Simulate one gait and print the turning metrics.
     Simulate(Box<SimulateArgs>),
+    /// Simulate a series: `--freq` or `--head-deg` take a comma list; cases run in parallel.
+    Sweep(Box<SweepArgs>),
+    /// The turning metrics of a recorded trajectory (CSV: t, x, y and optionally yaw).
+    Analyze(AnalyzeArgs),
+    /// SVG figures: a trajectory with its fitted circle, or yaw rate and radius of a sweep.
+    Plot(Box<PlotArgs>),
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub gait: GaitArgs,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print a JSON array.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// Trajectory CSV: a header naming the columns with their units (t_s, x_m, y_m and
+    /// optionally yaw_rad or yaw_deg; x_mm, t_ms ... are converted), then one row per sample.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trajectory: PathBuf,
+    /// Averaging window (one gait cycle), s. Default: from the file's `# period_s=` comment.
+    #[arg(long = "period", value_name = "S", allow_negative_numbers = true)]
+    pub period_s: Option<f64>,
+    /// Body length for radii in BL, m. Default: from the file's comment, else 1.011.
+    #[arg(long = "body-length", value_name = "M", allow_negative_numbers = true)]
+    pub body_length_m: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Plot this trajectory CSV (path and fitted circle) instead of running a sweep.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trajectory: Option<PathBuf>,
+    #[command(flatten)]
+    pub gait: GaitArgs,
+    /// Output SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub svg: PathBuf,
+    /// Worker threads for a sweep.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -55,28 +105,29 @@ pub struct GaitArgs {
     /// Force model: a model file, `paper` (the embedded default) or `none` (no fluid forces).
     #[arg(long, value_name = "M", default_value = "paper")]
     pub model: String,
-    /// Turning pattern: straight, I, II, III or IV.
-    #[arg(long, value_name = "P", default_value = "straight")]
-    pub pattern: String,
-    /// Turn direction of the fin asymmetry; `right` mirrors the whole gait.
-    #[arg(long, value_enum, default_value = "left")]
-    pub direction: DirectionArg,
-    /// Pectoral fin frequency, Hz (Patterns I, II, IV).
+    /// Gait file (TOML, see the README); flags given on the command line override it.
+    #[arg(long, value_name = "FILE")]
+    pub gait: Option<PathBuf>,
+    /// Turning pattern: straight, I, II, III or IV (default straight).
+    #[arg(long, value_name = "P")]
+    pub pattern: Option<String>,
+    /// Turn direction of the fin asymmetry; `right` mirrors the whole gait (default left).
+    #[arg(long, value_enum)]
+    pub direction: Option<DirectionArg>,
+    /// Pectoral fin frequency, Hz (Patterns I, II, IV; default 1). `sweep` takes a comma list.
+    #[arg(long = "freq", value_name = "HZ", allow_negative_numbers = true)]
+    pub freq: Option<String>,
+    /// Head yaw offset, degrees, positive to the left (Patterns III, IV; default 0).
+    /// `sweep` takes a comma list.
+    #[arg(long = "head-deg", value_name = "DEG", allow_negative_numbers = true)]
+    pub head_deg: Option<String>,
+    /// Caudal offset (bias), degrees: how a fish with a yawing tail turns.
     #[arg(
-        long = "freq",
-        value_name = "HZ",
-        default_value_t = 1.0,
-        allow_negative_numbers = true
-    )]
-    pub freq_hz: f64,
-    /// Head yaw offset, degrees, positive to the left (Patterns III, IV).
-    #[arg(
-        long = "head-deg",
+        long = "caudal-bias-deg",
         value_name = "DEG",
-        default_value_t = 0.0,
         allow_negative_numbers = true
     )]
-    pub head_deg: f64,
+    pub caudal_bias_deg: Option<f64>,
     /// Caudal beat frequency, Hz (default: the calibrated value).
     #[arg(long = "caudal-freq", value_name = "HZ", allow_negative_numbers = true)]
     pub caudal_freq_hz: Option<f64>,
@@ -114,7 +165,7 @@ pub struct GaitArgs {
     #[arg(
         long = "duration",
         value_name = "S",
-        default_value_t = 60.0,
+        default_value_t = 120.0,
         allow_negative_numbers = true
     )]
     pub duration_s: f64,
@@ -145,9 +196,10 @@ pub struct GaitArgs {
         allow_negative_numbers = true
     )]
     pub atol: f64,
-    /// Restrict the motion to the horizontal plane (the paper's eq. 50).
-    #[arg(long)]
-    pub planar: bool,
+    /// Full 6-DOF motion (heave, roll and pitch restored by buoyancy) instead of the
+    /// paper's planar surge-sway-yaw model (eq. 50), which is the default.
+    #[arg(long = "six-dof")]
+    pub six_dof: bool,
     /// Drop the Munk moment from the rotational equations (the paper's truncated eq. 48).
     #[arg(long = "no-munk")]
     pub no_munk: bool,

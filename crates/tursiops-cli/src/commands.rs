@@ -1,220 +1,49 @@
 //! The subcommands.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::io::IsTerminal;
+use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
+use rayon::prelude::*;
 use serde_json::json;
-use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
-use tursiops::gait::{Direction, GaitParams, Pattern};
-use tursiops::hydro::{ForceModel, ModelSpec};
-use tursiops::robot::{JointKind, Robot};
-use tursiops::{Simulation, SimulationResult};
+use tursiops::SimulationResult;
+use tursiops::robot::JointKind;
 
-use crate::args::{Cli, Command, DirectionArg, GaitArgs, IntegratorArg, RobotArgs, SimulateArgs};
-use crate::output::{RunRecord, finite, write_atomic};
+use crate::args::{Cli, Command, RobotArgs, SimulateArgs, SweepArgs};
+use crate::case::{Case, Lists, case, load_robot};
+use crate::output::{RunRecord, write_atomic};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Robot(a) => robot(a),
         Command::Simulate(a) => simulate(*a),
+        Command::Sweep(a) => sweep(*a),
+        Command::Analyze(a) => crate::analyze::analyze(a),
+        Command::Plot(a) => crate::plot::plot(*a),
     }
 }
 
-fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
-    Ok(match path {
-        Some(p) => Robot::load(p)?,
-        None => Robot::dolphin()?,
-    })
-}
-
-fn load_model(name: &str, robot: &Robot) -> anyhow::Result<(String, Box<dyn ForceModel>)> {
-    let spec = match name {
-        "paper" | "default" => ModelSpec::paper()?,
-        "none" => ModelSpec::none(),
-        path => {
-            let p = Path::new(path);
-            if !p.exists() {
-                bail!("--model {path}: no such model file (use a path, `paper` or `none`)");
-            }
-            ModelSpec::load(p)?
-        }
-    };
-    let model = spec.build(robot)?;
-    Ok((spec.name.clone(), Box::new(model)))
-}
-
-fn parse_twist(s: &str) -> anyhow::Result<[f64; 6]> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 6 {
-        bail!("--initial-twist {s}: expected six comma-separated numbers vx,vy,vz,wx,wy,wz");
-    }
-    let mut out = [0.0; 6];
-    for (o, p) in out.iter_mut().zip(&parts) {
-        *o = p
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .with_context(|| format!("--initial-twist {s}: `{p}` is not a finite number"))?;
-    }
-    Ok(out)
-}
-
-/// Everything a simulating subcommand needs, validated.
-pub struct Case {
-    pub robot: Robot,
-    pub model_name: String,
-    pub params: GaitParams,
-    pub integrator: IntegratorKind,
-    pub integrator_name: &'static str,
-    pub dynamics: DynamicsOptions,
-    pub twist: [f64; 6],
-    pub duration_s: f64,
-    pub dt_s: f64,
-    pub model_arg: String,
-}
-
-fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        bail!("{flag} {v}: must be a finite positive number")
-    }
-}
-
-pub fn case(a: &GaitArgs) -> anyhow::Result<Case> {
-    let robot = load_robot(a.robot.as_ref())?;
-    let (model_name, _) = load_model(&a.model, &robot)?;
-    let pattern: Pattern = a.pattern.parse()?;
-    let duration_s = positive("--duration", a.duration_s)?;
-    let dt_s = positive("--dt", a.dt_s)?;
-    if dt_s > duration_s {
-        bail!("--dt {dt_s}: longer than --duration {duration_s}");
-    }
-    let freq = a.freq_hz;
-    if pattern.uses_fins() {
-        positive("--freq", freq)?;
-    }
-    if !a.head_deg.is_finite() {
-        bail!("--head-deg {}: must be a finite number", a.head_deg);
-    }
-    let mut params = GaitParams {
-        pattern,
-        direction: match a.direction {
-            DirectionArg::Left => Direction::Left,
-            DirectionArg::Right => Direction::Right,
-        },
-        pectoral_frequency_hz: freq,
-        head_offset_rad: if pattern.uses_head() {
-            a.head_deg.to_radians()
-        } else {
-            0.0
-        },
-        ..GaitParams::default()
-    };
-    if let Some(v) = a.caudal_freq_hz {
-        params.caudal_frequency_hz = positive("--caudal-freq", v)?;
-    }
-    if let Some(v) = a.caudal_amp_deg {
-        params.caudal_amplitude_rad = v.to_radians();
-    }
-    if let Some(v) = a.flap_amp_deg {
-        params.flap_amplitude_rad = v.to_radians();
-    }
-    if let Some(v) = a.swing_amp_deg {
-        params.swing_amplitude_rad = v.to_radians();
-    }
-    if let Some(v) = a.outer_ratio {
-        params.outer_amplitude_ratio = v;
-    }
-    if let Some(v) = a.phase_deg {
-        params.pectoral_phase_rad = v.to_radians();
-    }
-    if let Some(v) = a.ramp_s {
-        params.ramp_s = v;
-    }
-    // Validate the gait against the robot now, so errors name the flags' values.
-    tursiops::PatternGait::new(&robot, params)?;
-    positive("--rtol", a.rtol)?;
-    positive("--atol", a.atol)?;
-    let (integrator, integrator_name) = match a.integrator {
-        IntegratorArg::Rk4 => (IntegratorKind::Rk4, "rk4"),
-        IntegratorArg::Euler => (IntegratorKind::Euler, "euler"),
-        IntegratorArg::Dopri5 => (
-            IntegratorKind::Dopri5 {
-                rtol: a.rtol,
-                atol: a.atol,
-            },
-            "dopri5",
-        ),
-        IntegratorArg::Rapier => bail!(
-            "--integrator rapier: the rapier backend is not implemented yet (issue #4); use rk4 or euler"
-        ),
-    };
-    let twist = match &a.initial_twist {
-        Some(s) => parse_twist(s)?,
-        None => [0.0; 6],
-    };
-    Ok(Case {
-        robot,
-        model_name,
-        params,
-        integrator,
-        integrator_name,
-        dynamics: DynamicsOptions {
-            munk_moment: !a.no_munk,
-            planar: a.planar,
-        },
-        twist,
-        duration_s,
-        dt_s,
-        model_arg: a.model.clone(),
-    })
-}
-
-impl Case {
-    pub fn run(&self) -> anyhow::Result<SimulationResult> {
-        let (_, model) = load_model(&self.model_arg, &self.robot)?;
-        let result = Simulation::new(self.robot.clone(), model)
-            .gait(self.params)
-            .integrator(self.integrator)
-            .dynamics(self.dynamics)
-            .initial_twist(self.twist)
-            .duration_s(self.duration_s)
-            .dt_s(self.dt_s)
-            .run()?;
-        Ok(result)
-    }
-
-    pub fn record(&self, r: &SimulationResult) -> RunRecord {
-        let m = &r.metrics;
-        RunRecord {
-            pattern: self.params.pattern.label().to_string(),
-            direction: format!("{:?}", self.params.direction).to_lowercase(),
-            model: self.model_name.clone(),
-            integrator: self.integrator_name.to_string(),
-            pectoral_frequency_hz: self.params.pectoral_frequency_hz,
-            head_offset_deg: self.params.head_offset_rad.to_degrees(),
-            yaw_rate_rad_s: m.yaw_rate_rad_s,
-            radius_m: finite(m.radius_m),
-            radius_bl: finite(m.radius_bl),
-            speed_m_s: m.speed_m_s,
-            settled: m.settled,
-            transient_s: m.transient_s,
-            cycles: m.cycles,
-            period_s: r.period_s,
-            duration_s: self.duration_s,
-            dt_s: self.dt_s,
-            kinetic_energy_start_j: r.kinetic_energy_start_j,
-            kinetic_energy_end_j: r.kinetic_energy_end_j,
-        }
-    }
-}
-
-fn trajectory_csv(r: &SimulationResult) -> String {
+/// The trajectory as CSV, with `# key=value` comments that `analyze` reads back.
+pub fn trajectory_csv(case: &Case, r: &SimulationResult) -> String {
     let t = &r.trajectory;
-    let mut s = String::with_capacity(t.len() * 100);
+    let mut s = String::with_capacity(t.len() * 120 + 256);
+    let _ = writeln!(
+        s,
+        "# tursiops simulate: pattern={} pectoral_frequency_hz={} head_offset_deg={} model={} integrator={}",
+        case.params.pattern,
+        case.params.pectoral_frequency_hz,
+        case.params.head_offset_rad.to_degrees(),
+        case.model.name,
+        case.integrator_name
+    );
+    let _ = writeln!(
+        s,
+        "# period_s={} body_length_m={}",
+        r.period_s,
+        case.robot.body_length_m()
+    );
     s.push_str("t_s,x_m,y_m,z_m,yaw_rad,u_m_s,v_m_s,r_rad_s,kinetic_energy_j\n");
     for i in 0..t.len() {
         let _ = writeln!(
@@ -234,17 +63,23 @@ fn trajectory_csv(r: &SimulationResult) -> String {
     s
 }
 
+fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
+    if lists.freq_hz.len() > 1 || lists.head_deg.len() > 1 {
+        bail!(
+            "simulate runs one case; use `tursiops sweep` for a comma list of --freq or --head-deg"
+        );
+    }
+    Ok((lists.freq_hz[0], lists.head_deg[0]))
+}
+
 fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
-    let case = case(&a.gait)?;
+    let (base, lists) = case(&a.gait)?;
+    let (f, h) = single(&lists)?;
+    let case = base.with(f, h);
     let result = case.run()?;
     if let Some(out) = &a.out {
-        let mut inputs: Vec<&Path> = Vec::new();
-        if let Some(r) = &a.gait.robot {
-            inputs.push(r);
-        }
-        let model_path = Path::new(&a.gait.model);
-        inputs.push(model_path);
-        write_atomic(out, trajectory_csv(&result).as_bytes(), &inputs)?;
+        let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+        write_atomic(out, trajectory_csv(&case, &result).as_bytes(), &inputs)?;
     }
     let rec = case.record(&result);
     if a.json {
@@ -256,6 +91,118 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
                 "tursiops: warning: the yaw rate did not settle; metrics are of the last half of the run"
             );
         }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The cases of a sweep: one list may have several values.
+pub fn sweep_cases(base: &Case, lists: &Lists) -> anyhow::Result<(Vec<Case>, &'static str)> {
+    match (lists.freq_hz.len() > 1, lists.head_deg.len() > 1) {
+        (true, true) => {
+            bail!("sweep one parameter at a time: --freq and --head-deg both have several values")
+        }
+        (true, false) => Ok((
+            lists
+                .freq_hz
+                .iter()
+                .map(|&f| base.with(f, lists.head_deg[0]))
+                .collect(),
+            "pectoral_frequency_hz",
+        )),
+        (false, true) => Ok((
+            lists
+                .head_deg
+                .iter()
+                .map(|&h| base.with(lists.freq_hz[0], h))
+                .collect(),
+            "head_offset_deg",
+        )),
+        (false, false) => Ok((
+            vec![base.with(lists.freq_hz[0], lists.head_deg[0])],
+            "pectoral_frequency_hz",
+        )),
+    }
+}
+
+/// Runs `cases` on a pool of `threads` workers (all cores by default), with a progress bar
+/// on stderr when `progress` is set and stderr is a terminal. Results come back in order
+/// and do not depend on the thread count.
+pub fn run_cases(
+    cases: &[Case],
+    threads: Option<usize>,
+    progress: bool,
+) -> anyhow::Result<Vec<(RunRecord, SimulationResult)>> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            bail!("--threads 0: must be at least 1");
+        }
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build()?;
+    let bar = if progress && std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(cases.len() as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} cases {msg}",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let out = pool.install(|| {
+        cases
+            .par_iter()
+            .map(|c| {
+                let r = c.run();
+                bar.inc(1);
+                r.map(|r| (c.record(&r), r))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()
+    });
+    bar.finish_and_clear();
+    out
+}
+
+fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
+    let (base, lists) = case(&a.gait)?;
+    let (cases, swept) = sweep_cases(&base, &lists)?;
+    let results = run_cases(&cases, a.threads, !a.json)?;
+    let records: Vec<&RunRecord> = results.iter().map(|(r, _)| r).collect();
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&records)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "pattern {} ({}), model {}, swept {swept}",
+        base.params.pattern,
+        format!("{:?}", base.params.direction).to_lowercase(),
+        base.model.name
+    );
+    println!(
+        "{:>8} {:>9} {:>12} {:>10} {:>8} {:>9} {:>8} {:>12}",
+        "freq_Hz",
+        "head_deg",
+        "yaw_rad_s",
+        "radius_m",
+        "radius_BL",
+        "speed_m_s",
+        "settled",
+        "transient_s"
+    );
+    for r in &records {
+        println!(
+            "{:>8.3} {:>9.2} {:>12.5} {:>10.4} {:>8.3} {:>9.4} {:>8} {:>12.1}",
+            r.pectoral_frequency_hz,
+            r.head_offset_deg,
+            r.yaw_rate_rad_s,
+            r.radius_m.unwrap_or(f64::INFINITY),
+            r.radius_bl.unwrap_or(f64::INFINITY),
+            r.speed_m_s,
+            if r.settled { "yes" } else { "NO" },
+            r.transient_s
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

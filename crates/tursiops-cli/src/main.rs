@@ -1,8 +1,11 @@
 //! The `tursiops` command-line tool. See `tursiops --help` and the README.
 
+mod analyze;
 mod args;
+mod case;
 mod commands;
 mod output;
+mod plot;
 
 use std::process::ExitCode;
 

@@ -109,12 +109,13 @@ fn csv_output_is_written_with_a_header() {
     ]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.starts_with("t_s,x_m,y_m,z_m,yaw_rad"));
-    assert_eq!(
-        text.lines().count(),
-        502,
-        "5 s at 100 Hz plus t = 0 and the header"
+    let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(
+        lines[0].starts_with("t_s,x_m,y_m,z_m,yaw_rad"),
+        "{}",
+        lines[0]
     );
+    assert_eq!(lines.len(), 502, "5 s at 100 Hz plus t = 0 and the header");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -145,6 +146,192 @@ fn bad_input_exits_2_with_one_line() {
         assert!(err.starts_with("tursiops: error: "), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
+    let (_, _, err) = tursiops(&[
+        "simulate",
+        "--model",
+        "none",
+        "--initial-twist",
+        "0,0,0,60,60,0",
+        "--six-dof",
+        "--dt",
+        "0.1",
+        "--duration",
+        "10",
+    ]);
+    assert!(
+        err.contains("diverged at t = ") && err.contains("reduce the time step"),
+        "{err}"
+    );
     let (_, _, err) = tursiops(&["simulate", "--pattern", "III", "--head-deg", "60"]);
     assert!(err.contains("head_yaw") && err.contains("40.000"), "{err}");
+}
+
+#[test]
+fn sweep_is_bitwise_identical_on_one_and_two_threads() {
+    let args = |n: &'static str| {
+        vec![
+            "sweep",
+            "--pattern",
+            "III",
+            "--head-deg",
+            "10,20,30,40",
+            "--duration",
+            "30",
+            "--threads",
+            n,
+            "--json",
+        ]
+    };
+    let (c1, o1, e1) = tursiops(&args("1"));
+    let (c2, o2, e2) = tursiops(&args("2"));
+    assert_eq!((c1, c2), (0, 0), "{e1} {e2}");
+    assert_eq!(o1, o2);
+    let v: serde_json::Value = serde_json::from_str(&o1).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn every_pattern_sweep_settles_once_per_value() {
+    for args in [
+        vec!["sweep", "--pattern", "I", "--freq", "0.5,1,1.5,2", "--json"],
+        vec![
+            "sweep",
+            "--pattern",
+            "II",
+            "--freq",
+            "0.5,1,1.5,2",
+            "--json",
+        ],
+        vec![
+            "sweep",
+            "--pattern",
+            "III",
+            "--head-deg",
+            "10,20,30,40",
+            "--json",
+        ],
+        vec![
+            "sweep",
+            "--pattern",
+            "IV",
+            "--head-deg",
+            "30",
+            "--freq",
+            "0.5,1,1.5,2",
+            "--json",
+        ],
+    ] {
+        let v = json(&args);
+        let rows = v.as_array().unwrap();
+        assert_eq!(rows.len(), 4, "{args:?}");
+        for r in rows {
+            assert_eq!(r["settled"], true, "{args:?}: {r}");
+            assert!(r["yaw_rate_rad_s"].as_f64().unwrap() > 0.0, "{args:?}: {r}");
+        }
+    }
+}
+
+#[test]
+fn analyze_of_a_simulated_csv_gives_the_simulated_numbers() {
+    let dir = std::env::temp_dir().join(format!("tursiops-analyze-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.csv");
+    let sim = json(&[
+        "simulate",
+        "--pattern",
+        "IV",
+        "--head-deg",
+        "30",
+        "--out",
+        path.to_str().unwrap(),
+        "--json",
+    ]);
+    let ana = json(&["analyze", "--trajectory", path.to_str().unwrap(), "--json"]);
+    for key in [
+        "yaw_rate_rad_s",
+        "radius_m",
+        "radius_bl",
+        "speed_m_s",
+        "settled",
+        "transient_s",
+    ] {
+        assert_eq!(sim[key], ana[key], "{key}");
+    }
+    // A plot of it is an SVG.
+    let svg = dir.join("run.svg");
+    let (code, _, err) = tursiops(&[
+        "plot",
+        "--trajectory",
+        path.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // Writing over the input is refused.
+    let (code, _, err) = tursiops(&[
+        "plot",
+        "--trajectory",
+        path.to_str().unwrap(),
+        "--svg",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("refusing to write over an input file"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_fish_robot_turns_by_caudal_offset() {
+    let robot = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/fish.hydro.toml");
+    let left = json(&[
+        "simulate",
+        "--robot",
+        robot,
+        "--caudal-freq",
+        "2",
+        "--caudal-amp-deg",
+        "25",
+        "--caudal-bias-deg",
+        "-15",
+        "--json",
+    ]);
+    let straight = json(&[
+        "simulate",
+        "--robot",
+        robot,
+        "--caudal-freq",
+        "2",
+        "--caudal-amp-deg",
+        "25",
+        "--json",
+    ]);
+    assert!(left["yaw_rate_rad_s"].as_f64().unwrap() > 0.01, "{left}");
+    assert!(left["radius_m"].as_f64().unwrap().is_finite());
+    assert!(
+        straight["yaw_rate_rad_s"].as_f64().unwrap().abs() < 1e-4,
+        "{straight}"
+    );
+}
+
+#[test]
+fn a_gait_file_sets_the_pattern() {
+    let dir = std::env::temp_dir().join(format!("tursiops-gait-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let gait = dir.join("turn.toml");
+    std::fs::write(&gait, "pattern = \"III\"\nhead_offset_deg = 20.0\n").unwrap();
+    let from_file = json(&["simulate", "--gait", gait.to_str().unwrap(), "--json"]);
+    let from_flags = json(&["simulate", "--pattern", "III", "--head-deg", "20", "--json"]);
+    assert_eq!(from_file["yaw_rate_rad_s"], from_flags["yaw_rate_rad_s"]);
+    std::fs::write(&gait, "pattern = \"III\"\nhead_offset = 20.0\n").unwrap();
+    let (code, _, err) = tursiops(&["simulate", "--gait", gait.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("head_offset") && err.contains("turn.toml"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -28,6 +28,14 @@ pub enum GaitError {
         /// Upper limit, deg.
         upper_deg: f64,
     },
+    /// A gait file is not valid TOML or has unknown keys.
+    #[error("{path}: {message}")]
+    File {
+        /// The file.
+        path: String,
+        /// What the parser said.
+        message: String,
+    },
     /// The pattern needs a joint the robot does not have.
     #[error("pattern {pattern} needs joint `{joint}`, which robot `{robot}` does not have")]
     MissingJoint {

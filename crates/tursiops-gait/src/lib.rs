@@ -16,6 +16,10 @@
 
 mod error;
 mod pattern;
+mod sinusoid;
+mod spec;
 
 pub use error::GaitError;
 pub use pattern::{Direction, GaitParams, JointNames, Pattern, PatternGait, common_period_s};
+pub use sinusoid::{SinusoidalGait, SinusoidalGaitBuilder};
+pub use spec::GaitSpec;

@@ -128,6 +128,9 @@ pub struct GaitParams {
     pub outer_amplitude_ratio: f64,
     /// Phase of the outer fin behind the inner fin, rad. Default pi.
     pub pectoral_phase_rad: f64,
+    /// Constant offset of the caudal joint, rad: how a fish with a yawing tail turns
+    /// (mirrored for a right turn when the joint yaws). Default 0.
+    pub caudal_bias_rad: f64,
     /// Constant swing (feathering) angle of the inner fin in the fin patterns, rad.
     /// Default 0.
     pub swing_bias_rad: f64,
@@ -149,6 +152,7 @@ impl Default for GaitParams {
             swing_amplitude_rad: 0.5,
             outer_amplitude_ratio: 0.0,
             pectoral_phase_rad: PI,
+            caudal_bias_rad: 0.0,
             swing_bias_rad: 0.0,
             head_offset_rad: 0.0,
             ramp_s: 2.0,
@@ -192,6 +196,8 @@ pub struct PatternGait {
     flap: [Option<JointId>; 2],
     /// +1 for a left turn, -1 for a right turn (sign of the head offset).
     mirror: f64,
+    /// Signed caudal offset for the chosen direction, rad.
+    caudal_bias: f64,
     period_s: f64,
 }
 
@@ -232,7 +238,7 @@ pub fn common_period_s(frequencies_hz: &[f64]) -> f64 {
 /// Quintic smootherstep ramp and its time derivative: 0 at `t <= 0`, 1 at `t >= T`,
 /// with zero first and second derivatives at both ends.
 #[inline]
-fn ramp(t: f64, duration: f64) -> (f64, f64) {
+pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64) {
     if duration <= 0.0 || t >= duration {
         return (1.0, 0.0);
     }
@@ -247,7 +253,7 @@ fn ramp(t: f64, duration: f64) -> (f64, f64) {
 
 /// Time since the last reversal of `sin(phase)`'s rate (its extrema at pi/2 + k pi).
 #[inline]
-fn stroke_time(phase: f64, omega: f64) -> f64 {
+pub(crate) fn stroke_time(phase: f64, omega: f64) -> f64 {
     (phase - FRAC_PI_2).rem_euclid(PI) / omega
 }
 
@@ -333,6 +339,7 @@ impl PatternGait {
         check_non_negative("ramp_s", p.ramp_s)?;
         check_finite("pectoral_phase_rad", p.pectoral_phase_rad)?;
         check_finite("swing_bias_rad", p.swing_bias_rad)?;
+        check_finite("caudal_bias_rad", p.caudal_bias_rad)?;
         check_finite("head_offset_rad", p.head_offset_rad)?;
         if p.pattern.uses_fins() {
             check_positive("pectoral_frequency_hz", p.pectoral_frequency_hz, 10.0)?;
@@ -384,11 +391,24 @@ impl PatternGait {
                 Ok(())
             };
         let c = need(caudal, &names.caudal)?;
+        // A right turn mirrors the caudal offset only when the joint yaws (its axis is not
+        // along y, the normal of the mirror plane).
+        let caudal_axis = {
+            let joint = &robot.joints()[c.0];
+            let parent = robot.link_poses(&[])[joint.parent.0];
+            parent.rotation * joint.origin.rotation * joint.axis.into_inner()
+        };
+        let caudal_sign = if p.direction == Direction::Right && caudal_axis.y.abs() < 0.5 {
+            -1.0
+        } else {
+            1.0
+        };
+        let bias = caudal_sign * p.caudal_bias_rad;
         limit_check(
             c,
-            "caudal amplitude",
-            -p.caudal_amplitude_rad,
-            p.caudal_amplitude_rad,
+            "caudal amplitude + bias",
+            bias - p.caudal_amplitude_rad,
+            bias + p.caudal_amplitude_rad,
         )?;
         if p.pattern.uses_head() {
             let h = need(head_yaw, &names.head_yaw)?;
@@ -438,6 +458,7 @@ impl PatternGait {
             swing,
             flap,
             mirror,
+            caudal_bias: bias,
             period_s,
         })
     }
@@ -469,7 +490,7 @@ impl JointTrajectory for PatternGait {
                 s,
                 ds,
                 p.caudal_amplitude_rad,
-                0.0,
+                self.caudal_bias,
                 p.caudal_frequency_hz,
                 0.0,
             ),

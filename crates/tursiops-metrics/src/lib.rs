@@ -2,8 +2,10 @@
 //! depends on nothing else of tursiops.
 //!
 //! - **Yaw rate**: the mean of the yaw rate over whole gait cycles after the transient.
-//! - **Transient**: ends at the first cycle from which the cycle-averaged yaw rate changes
-//!   by less than a tolerance over [`MetricsOptions::stable_cycles`] consecutive cycles.
+//! - **Transient**: ends at the first cycle from which the cycle-averaged yaw rate and
+//!   speed stay within a tolerance band of their final values (the mean of the last
+//!   [`MetricsOptions::stable_cycles`] cycles); a run is *settled* when enough cycles lie
+//!   in the band and show no drift.
 //! - **Radius**: algebraic least-squares circle fit (Taubin's method, solved by an SVD
 //!   with faer) of the centre-of-mass path over those cycles, also in body lengths.
 //!

@@ -24,13 +24,15 @@ pub struct MetricsOptions {
     pub period_s: f64,
     /// Body length for radii in BL, m.
     pub body_length_m: f64,
-    /// Absolute tolerance on the change of the cycle-mean yaw rate, rad/s. Default 1e-3.
+    /// Absolute tolerance of the cycle-mean yaw rate around its final value, rad/s.
+    /// Default 1e-3.
     pub tolerance_rad_s: f64,
-    /// Absolute tolerance on the change of the cycle-mean speed, m/s. Default 1e-3.
+    /// Absolute tolerance of the cycle-mean speed around its final value, m/s. Default 1e-3.
     pub speed_tolerance_m_s: f64,
-    /// Relative tolerance on both changes. Default 0.005.
+    /// Relative tolerance on both, as a fraction of the final value. Default 0.01.
     pub relative_tolerance: f64,
-    /// Consecutive cycles that must stay within tolerance. Default 3.
+    /// Cycles that define the final state; at least twice as many must lie within the
+    /// tolerance band of it for the run to count as settled. Default 3.
     pub stable_cycles: usize,
 }
 
@@ -43,7 +45,7 @@ impl MetricsOptions {
             body_length_m,
             tolerance_rad_s: 1e-3,
             speed_tolerance_m_s: 1e-3,
-            relative_tolerance: 0.005,
+            relative_tolerance: 0.01,
             stable_cycles: 3,
         }
     }
@@ -200,27 +202,37 @@ pub fn turning_metrics(
             len / opts.period_s
         })
         .collect();
-    // A cycle is steady when both its mean yaw rate and its mean speed differ from the
-    // previous cycle's by less than the tolerance.
-    let stable = |k: usize| {
-        let d = (means[k] - means[k - 1]).abs();
-        let ds = (speeds[k] - speeds[k - 1]).abs();
-        d <= opts
-            .tolerance_rad_s
-            .max(opts.relative_tolerance * means[k].abs())
-            && ds
-                <= opts
-                    .speed_tolerance_m_s
-                    .max(opts.relative_tolerance * speeds[k].abs())
-    };
+    // The steady state is the mean of the last `stable_cycles` cycles. The transient ends
+    // at the first cycle from which every later cycle-mean yaw rate and speed stays within
+    // a band of it (max(absolute, relative x final)). The run is settled when at least
+    // 2 x stable_cycles cycles lie in that band and the first and second halves of them
+    // agree within half the band (no slow drift left).
     let need = opts.stable_cycles.max(1);
-    let mut start = None;
-    for k in 1..means.len() {
-        if k + need <= means.len() && (k..k + need).all(stable) {
-            start = Some(k);
-            break;
-        }
+    let last = &means[means.len().saturating_sub(need)..];
+    let last_s = &speeds[speeds.len().saturating_sub(need)..];
+    let final_yaw = last.iter().sum::<f64>() / last.len() as f64;
+    let final_speed = last_s.iter().sum::<f64>() / last_s.len() as f64;
+    let band = opts
+        .tolerance_rad_s
+        .max(opts.relative_tolerance * final_yaw.abs());
+    let band_s = opts
+        .speed_tolerance_m_s
+        .max(opts.relative_tolerance * final_speed.abs());
+    let inside = |k: usize| {
+        (means[k] - final_yaw).abs() <= band && (speeds[k] - final_speed).abs() <= band_s
+    };
+    let mut k_start = means.len();
+    while k_start > 0 && inside(k_start - 1) {
+        k_start -= 1;
     }
+    let steady = means.len() - k_start;
+    let drift_ok = steady >= 2 && {
+        let h = k_start + steady / 2;
+        let m1 = means[k_start..h].iter().sum::<f64>() / (h - k_start) as f64;
+        let m2 = means[h..].iter().sum::<f64>() / (means.len() - h) as f64;
+        (m1 - m2).abs() <= band / 2.0
+    };
+    let start = (steady >= 2 * need && drift_ok).then_some(k_start);
     let settled = start.is_some();
     let first = start.unwrap_or(cycles / 2).min(cycles - 1);
     let used = cycles - first;

@@ -430,7 +430,7 @@ impl Robot {
                 reynolds_length_m: positive(hp, &k("reynolds_length_m"), s.reynolds_length_m)?,
             });
         }
-        Ok(Robot {
+        let robot = Robot {
             name: urdf_robot.name.clone(),
             source: source.to_string(),
             links,
@@ -440,7 +440,28 @@ impl Robot {
             added_mass,
             head,
             surfaces,
-        })
+        };
+        // The body frame must sit at the composite centre of mass (DESIGN.md): the
+        // dynamics take moments about the origin.
+        let rb = robot.rigid_body();
+        if rb.mass_kg.is_nan() || rb.mass_kg <= 0.0 {
+            return Err(invalid(
+                urdf_path,
+                "total mass",
+                rb.mass_kg,
+                "the links must have a positive total mass",
+            ));
+        }
+        if rb.com_m.norm() > 1e-3 * robot.body.length_m {
+            return Err(RobotError::Structure {
+                path: urdf_path.to_path_buf(),
+                message: format!(
+                    "the composite centre of mass in the rest pose is at [{:.6}, {:.6}, {:.6}] m; the root link frame must be at the centre of mass (within 0.1% of the body length)",
+                    rb.com_m.x, rb.com_m.y, rb.com_m.z
+                ),
+            });
+        }
+        Ok(robot)
     }
 
     /// The URDF robot name.

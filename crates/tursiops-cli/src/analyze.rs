@@ -1,0 +1,226 @@
+//! `tursiops analyze`: the turning metrics of a recorded trajectory.
+//!
+//! The CSV format: optional `# key=value` comment lines (`period_s`, `body_length_m`),
+//! then a header naming each column with its unit, then one row per sample. Columns
+//! recognised: time `t_s` / `t_ms` (or `t`, seconds), positions `x_m` / `x_mm` / `x_cm`
+//! and the same for `y` (or `x`, `y`, metres), and optionally the heading `yaw_rad` /
+//! `yaw_deg` (or `yaw`, radians). Other columns are ignored.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use serde::Serialize;
+use tursiops::metrics::{MetricsOptions, Path2, TurningMetrics, turning_metrics};
+
+use crate::args::AnalyzeArgs;
+use crate::output::finite;
+
+/// A trajectory read from CSV, in SI units.
+pub struct Recorded {
+    pub t: Vec<f64>,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub yaw: Option<Vec<f64>>,
+    pub meta: HashMap<String, String>,
+}
+
+fn column(header: &[String], names: &[(&str, f64)]) -> Option<(usize, f64)> {
+    for (name, scale) in names {
+        if let Some(i) = header.iter().position(|h| h == name) {
+            return Some((i, *scale));
+        }
+    }
+    None
+}
+
+pub fn read_csv(path: &Path) -> anyhow::Result<Recorded> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    let mut meta = HashMap::new();
+    let mut header: Option<Vec<String>> = None;
+    let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(c) = line.strip_prefix('#') {
+            for kv in c.split_whitespace() {
+                if let Some((k, v)) = kv.split_once('=') {
+                    meta.insert(k.to_string(), v.to_string());
+                }
+            }
+            continue;
+        }
+        if header.is_none() {
+            header = Some(
+                line.split(',')
+                    .map(|h| h.trim().to_ascii_lowercase())
+                    .collect(),
+            );
+        } else {
+            rows.push((n + 1, line.split(',').map(str::trim).collect()));
+        }
+    }
+    let Some(header) = header else {
+        bail!("{}: empty file (no header line)", path.display())
+    };
+    let need = |what: &str, names: &[(&str, f64)]| {
+        column(&header, names).with_context(|| {
+            format!("{}: no {what} column; the header names the columns with units, e.g. t_s,x_m,y_m[,yaw_rad]", path.display())
+        })
+    };
+    let tc = need(
+        "time",
+        &[("t_s", 1.0), ("t", 1.0), ("time_s", 1.0), ("t_ms", 1e-3)],
+    )?;
+    let xc = need(
+        "x",
+        &[("x_m", 1.0), ("x", 1.0), ("x_mm", 1e-3), ("x_cm", 1e-2)],
+    )?;
+    let yc = need(
+        "y",
+        &[("y_m", 1.0), ("y", 1.0), ("y_mm", 1e-3), ("y_cm", 1e-2)],
+    )?;
+    let yawc = column(
+        &header,
+        &[
+            ("yaw_rad", 1.0),
+            ("yaw", 1.0),
+            ("yaw_deg", std::f64::consts::PI / 180.0),
+        ],
+    );
+    if rows.is_empty() {
+        bail!("{}: no data rows after the header", path.display());
+    }
+    let mut out = Recorded {
+        t: Vec::new(),
+        x: Vec::new(),
+        y: Vec::new(),
+        yaw: yawc.map(|_| Vec::new()),
+        meta,
+    };
+    for (line, fields) in &rows {
+        let get = |(i, scale): (usize, f64), name: &str| -> anyhow::Result<f64> {
+            let s = fields.get(i).with_context(|| {
+                format!("{}: line {line}: missing column {name}", path.display())
+            })?;
+            let v: f64 = s
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .with_context(|| {
+                    format!(
+                        "{}: line {line}: {name} = `{s}` is not a finite number",
+                        path.display()
+                    )
+                })?;
+            Ok(v * scale)
+        };
+        out.t.push(get(tc, &header[tc.0])?);
+        out.x.push(get(xc, &header[xc.0])?);
+        out.y.push(get(yc, &header[yc.0])?);
+        if let (Some(c), Some(col)) = (yawc, out.yaw.as_mut()) {
+            col.push(get(c, &header[c.0])?);
+        }
+    }
+    Ok(out)
+}
+
+#[derive(Serialize)]
+struct AnalyzeRecord {
+    trajectory: PathBuf,
+    samples: usize,
+    period_s: f64,
+    body_length_m: f64,
+    yaw_rate_rad_s: f64,
+    radius_m: Option<f64>,
+    radius_bl: Option<f64>,
+    speed_m_s: f64,
+    settled: bool,
+    transient_s: f64,
+    cycles: usize,
+    fit_rms_m: f64,
+}
+
+pub fn metrics_of(
+    rec: &Recorded,
+    path: &Path,
+    period: Option<f64>,
+    body_length: Option<f64>,
+) -> anyhow::Result<(TurningMetrics, f64, f64)> {
+    let meta = |k: &str| rec.meta.get(k).and_then(|v| v.parse::<f64>().ok());
+    let period_s = period.or_else(|| meta("period_s")).with_context(|| {
+        format!(
+            "{}: no averaging period: give --period S (one gait cycle) or a `# period_s=` comment",
+            path.display()
+        )
+    })?;
+    let body_length_m = body_length
+        .or_else(|| meta("body_length_m"))
+        .unwrap_or(1.011);
+    for (flag, v) in [("--period", period_s), ("--body-length", body_length_m)] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{flag} {v}: must be a finite positive number");
+        }
+    }
+    let m = turning_metrics(
+        &Path2 {
+            t: &rec.t,
+            x: &rec.x,
+            y: &rec.y,
+            yaw: rec.yaw.as_deref(),
+        },
+        &MetricsOptions::new(period_s, body_length_m),
+    )
+    .with_context(|| format!("{}", path.display()))?;
+    Ok((m, period_s, body_length_m))
+}
+
+pub fn analyze(a: AnalyzeArgs) -> anyhow::Result<ExitCode> {
+    let rec = read_csv(&a.trajectory)?;
+    let (m, period_s, body_length_m) =
+        metrics_of(&rec, &a.trajectory, a.period_s, a.body_length_m)?;
+    let out = AnalyzeRecord {
+        trajectory: a.trajectory.clone(),
+        samples: rec.t.len(),
+        period_s,
+        body_length_m,
+        yaw_rate_rad_s: m.yaw_rate_rad_s,
+        radius_m: finite(m.radius_m),
+        radius_bl: finite(m.radius_bl),
+        speed_m_s: m.speed_m_s,
+        settled: m.settled,
+        transient_s: m.transient_s,
+        cycles: m.cycles,
+        fit_rms_m: m.fit_rms_m,
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "trajectory {} ({} samples, cycle {:.3} s)",
+            a.trajectory.display(),
+            out.samples,
+            period_s
+        );
+        println!("  yaw rate        {:.4} rad/s", m.yaw_rate_rad_s);
+        match out.radius_m {
+            Some(r) => println!(
+                "  turning radius  {r:.4} m ({:.3} BL), fit RMS {:.2e} m",
+                m.radius_bl, m.fit_rms_m
+            ),
+            None => println!("  turning radius  inf (straight)"),
+        }
+        println!("  speed           {:.4} m/s", m.speed_m_s);
+        println!(
+            "  settled         {} (transient {:.1} s, {} cycles)",
+            if m.settled { "yes" } else { "NO" },
+            m.transient_s,
+            m.cycles
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

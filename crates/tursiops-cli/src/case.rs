@@ -1,0 +1,281 @@
+//! From flags to a validated simulation case.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
+use tursiops::gait::{Direction, GaitParams, GaitSpec, JointNames, Pattern, PatternGait};
+use tursiops::hydro::{ForceModel, ModelSpec};
+use tursiops::robot::Robot;
+use tursiops::{Simulation, SimulationResult};
+
+use crate::args::{DirectionArg, GaitArgs, IntegratorArg};
+use crate::output::{RunRecord, finite};
+
+pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
+    Ok(match path {
+        Some(p) => Robot::load(p)?,
+        None => Robot::dolphin()?,
+    })
+}
+
+pub fn load_model_spec(name: &str) -> anyhow::Result<ModelSpec> {
+    Ok(match name {
+        "paper" | "default" => ModelSpec::paper()?,
+        "none" => ModelSpec::none(),
+        path => {
+            let p = Path::new(path);
+            if !p.exists() {
+                bail!("--model {path}: no such model file (use a path, `paper` or `none`)");
+            }
+            ModelSpec::load(p)?
+        }
+    })
+}
+
+/// Parses a comma list of finite numbers given to `flag`.
+pub fn parse_list(flag: &str, s: &str) -> anyhow::Result<Vec<f64>> {
+    let values: Vec<f64> = s
+        .split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            p.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .with_context(|| format!("{flag} {s}: `{p}` is not a finite number"))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    if values.is_empty() {
+        bail!("{flag} {s}: no values");
+    }
+    Ok(values)
+}
+
+fn parse_twist(s: &str) -> anyhow::Result<[f64; 6]> {
+    let v = parse_list("--initial-twist", s)?;
+    if v.len() != 6 {
+        bail!("--initial-twist {s}: expected six comma-separated numbers vx,vy,vz,wx,wy,wz");
+    }
+    Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
+}
+
+fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        bail!("{flag} {v}: must be a finite positive number")
+    }
+}
+
+/// Everything a simulating subcommand needs, validated.
+#[derive(Clone)]
+pub struct Case {
+    pub robot: Robot,
+    pub model: ModelSpec,
+    pub params: GaitParams,
+    pub joints: JointNames,
+    pub integrator: IntegratorKind,
+    pub integrator_name: &'static str,
+    pub dynamics: DynamicsOptions,
+    pub twist: [f64; 6],
+    pub duration_s: f64,
+    pub dt_s: f64,
+    /// The files this case read (never written over).
+    pub inputs: Vec<PathBuf>,
+}
+
+/// The swept values of `--freq` and `--head-deg` (one value each for a single run).
+pub struct Lists {
+    pub freq_hz: Vec<f64>,
+    pub head_deg: Vec<f64>,
+}
+
+/// Builds the base case and the value lists from the flags.
+pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
+    let robot = load_robot(a.robot.as_ref())?;
+    let model = load_model_spec(&a.model)?;
+    model.build(&robot)?;
+    let (mut params, joints) = match &a.gait {
+        Some(p) => {
+            let spec = GaitSpec::load(p)?;
+            (spec.params, spec.joints)
+        }
+        None => (GaitParams::default(), JointNames::default()),
+    };
+    if let Some(p) = &a.pattern {
+        params.pattern = p.parse::<Pattern>()?;
+    }
+    if let Some(d) = a.direction {
+        params.direction = match d {
+            DirectionArg::Left => Direction::Left,
+            DirectionArg::Right => Direction::Right,
+        };
+    }
+    let duration_s = positive("--duration", a.duration_s)?;
+    let dt_s = positive("--dt", a.dt_s)?;
+    if dt_s > duration_s {
+        bail!("--dt {dt_s}: longer than --duration {duration_s}");
+    }
+    let freq_hz = match &a.freq {
+        Some(s) => parse_list("--freq", s)?,
+        None => vec![params.pectoral_frequency_hz],
+    };
+    if params.pattern.uses_fins() {
+        for f in &freq_hz {
+            positive("--freq", *f)?;
+        }
+    }
+    let head_deg = match &a.head_deg {
+        Some(s) => parse_list("--head-deg", s)?,
+        None => vec![params.head_offset_rad.to_degrees()],
+    };
+    if let Some(v) = a.caudal_freq_hz {
+        params.caudal_frequency_hz = positive("--caudal-freq", v)?;
+    }
+    let deg = |v: Option<f64>, target: &mut f64| {
+        if let Some(v) = v {
+            *target = v.to_radians();
+        }
+    };
+    deg(a.caudal_amp_deg, &mut params.caudal_amplitude_rad);
+    deg(a.caudal_bias_deg, &mut params.caudal_bias_rad);
+    deg(a.flap_amp_deg, &mut params.flap_amplitude_rad);
+    deg(a.swing_amp_deg, &mut params.swing_amplitude_rad);
+    deg(a.phase_deg, &mut params.pectoral_phase_rad);
+    if let Some(v) = a.outer_ratio {
+        params.outer_amplitude_ratio = v;
+    }
+    if let Some(v) = a.ramp_s {
+        params.ramp_s = v;
+    }
+    positive("--rtol", a.rtol)?;
+    positive("--atol", a.atol)?;
+    let (integrator, integrator_name) = match a.integrator {
+        IntegratorArg::Rk4 => (IntegratorKind::Rk4, "rk4"),
+        IntegratorArg::Euler => (IntegratorKind::Euler, "euler"),
+        IntegratorArg::Dopri5 => (
+            IntegratorKind::Dopri5 {
+                rtol: a.rtol,
+                atol: a.atol,
+            },
+            "dopri5",
+        ),
+        IntegratorArg::Rapier => bail!(
+            "--integrator rapier: the rapier backend is not implemented yet (issue #4); use rk4, dopri5 or euler"
+        ),
+    };
+    let twist = match &a.initial_twist {
+        Some(s) => parse_twist(s)?,
+        None => [0.0; 6],
+    };
+    let mut inputs: Vec<PathBuf> = Vec::new();
+    inputs.extend(a.robot.iter().cloned());
+    inputs.extend(a.gait.iter().cloned());
+    if Path::new(&a.model).exists() {
+        inputs.push(PathBuf::from(&a.model));
+    }
+    let base = Case {
+        robot,
+        model,
+        params,
+        joints,
+        integrator,
+        integrator_name,
+        dynamics: DynamicsOptions {
+            munk_moment: !a.no_munk,
+            planar: !a.six_dof,
+        },
+        twist,
+        duration_s,
+        dt_s,
+        inputs,
+    };
+    // The fixed-step integrators must resolve the fastest oscillation of the gait: a step
+    // longer than an eighth of its period aliases the forcing (results without meaning
+    // that may or may not diverge).
+    if !matches!(integrator, IntegratorKind::Dopri5 { .. }) {
+        let mut fastest = params.caudal_frequency_hz;
+        if params.pattern.uses_fins() {
+            fastest = freq_hz.iter().copied().fold(fastest, f64::max);
+        }
+        let limit = 1.0 / (8.0 * fastest);
+        if dt_s > limit {
+            bail!(
+                "--dt {dt_s}: too coarse for the gait: at most {limit:.4} s (an eighth of the fastest period, {:.4} s)",
+                1.0 / fastest
+            );
+        }
+    }
+    // Validate every combination against the robot now, so that errors name the values.
+    for &f in &freq_hz {
+        for &h in &head_deg {
+            base.with(f, h).gait()?;
+        }
+    }
+    Ok((base, Lists { freq_hz, head_deg }))
+}
+
+impl Case {
+    /// This case at pectoral frequency `freq_hz` and head offset `head_deg`.
+    #[must_use]
+    pub fn with(&self, freq_hz: f64, head_deg: f64) -> Case {
+        let mut c = self.clone();
+        c.params.pectoral_frequency_hz = freq_hz;
+        c.params.head_offset_rad = if c.params.pattern.uses_head() {
+            head_deg.to_radians()
+        } else {
+            0.0
+        };
+        c
+    }
+
+    fn gait(&self) -> anyhow::Result<PatternGait> {
+        Ok(PatternGait::with_joints(
+            &self.robot,
+            self.params,
+            &self.joints,
+        )?)
+    }
+
+    pub fn build_model(&self) -> anyhow::Result<Box<dyn ForceModel>> {
+        Ok(Box::new(self.model.build(&self.robot)?))
+    }
+
+    pub fn run(&self) -> anyhow::Result<SimulationResult> {
+        let result = Simulation::new(self.robot.clone(), self.build_model()?)
+            .gait(self.params)
+            .joint_names(self.joints.clone())
+            .integrator(self.integrator)
+            .dynamics(self.dynamics)
+            .initial_twist(self.twist)
+            .duration_s(self.duration_s)
+            .dt_s(self.dt_s)
+            .run()?;
+        Ok(result)
+    }
+
+    pub fn record(&self, r: &SimulationResult) -> RunRecord {
+        let m = &r.metrics;
+        RunRecord {
+            pattern: self.params.pattern.label().to_string(),
+            direction: format!("{:?}", self.params.direction).to_lowercase(),
+            model: self.model.name.clone(),
+            integrator: self.integrator_name.to_string(),
+            pectoral_frequency_hz: self.params.pectoral_frequency_hz,
+            head_offset_deg: self.params.head_offset_rad.to_degrees(),
+            yaw_rate_rad_s: m.yaw_rate_rad_s,
+            radius_m: finite(m.radius_m),
+            radius_bl: finite(m.radius_bl),
+            speed_m_s: m.speed_m_s,
+            settled: m.settled,
+            transient_s: m.transient_s,
+            cycles: m.cycles,
+            period_s: r.period_s,
+            duration_s: self.duration_s,
+            dt_s: self.dt_s,
+            kinetic_energy_start_j: r.kinetic_energy_start_j,
+            kinetic_energy_end_j: r.kinetic_energy_end_j,
+        }
+    }
+}

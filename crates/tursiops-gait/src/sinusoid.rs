@@ -1,0 +1,181 @@
+//! A generic sinusoidal gait for any robot: each named joint follows
+//! `ramp(t) (A sin(2 pi f t + phi) + b)`.
+
+use std::f64::consts::TAU;
+
+use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
+
+use crate::error::GaitError;
+use crate::pattern::{common_period_s, ramp, stroke_time};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Oscillator {
+    joint: JointId,
+    amplitude_rad: f64,
+    frequency_hz: f64,
+    phase_rad: f64,
+    bias_rad: f64,
+}
+
+/// Builder of a [`SinusoidalGait`].
+///
+/// ```
+/// use tursiops_gait::SinusoidalGait;
+/// use tursiops_robot::Robot;
+/// let robot = Robot::dolphin()?;
+/// let gait = SinusoidalGait::builder(&robot)
+///     .joint("caudal", 0.2, 1.0, 0.0, 0.0)?
+///     .joint("pectoral_left_flap", 0.4, 1.5, 0.0, 0.0)?
+///     .ramp_s(1.0)
+///     .build()?;
+/// # Ok::<(), tursiops_gait::GaitError>(())
+/// ```
+#[derive(Debug)]
+#[must_use]
+pub struct SinusoidalGaitBuilder<'r> {
+    robot: &'r Robot,
+    oscillators: Vec<Oscillator>,
+    ramp_s: f64,
+}
+
+/// Independent sinusoids on any joints, with the same smooth ramp-in as the patterns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SinusoidalGait {
+    oscillators: Vec<Oscillator>,
+    ramp_s: f64,
+    period_s: f64,
+}
+
+impl SinusoidalGait {
+    /// Starts a gait on `robot` with no joint moving and a 2 s ramp.
+    pub fn builder(robot: &Robot) -> SinusoidalGaitBuilder<'_> {
+        SinusoidalGaitBuilder {
+            robot,
+            oscillators: Vec::new(),
+            ramp_s: 2.0,
+        }
+    }
+}
+
+impl SinusoidalGaitBuilder<'_> {
+    /// Drives joint `name` with amplitude (rad), frequency (Hz), phase (rad) and bias
+    /// (rad); checks the extremes against the URDF limits.
+    pub fn joint(
+        mut self,
+        name: &str,
+        amplitude_rad: f64,
+        frequency_hz: f64,
+        phase_rad: f64,
+        bias_rad: f64,
+    ) -> Result<Self, GaitError> {
+        let joint = self
+            .robot
+            .joint_id(name)
+            .map_err(|_| GaitError::MissingJoint {
+                pattern: "sinusoidal".into(),
+                joint: name.into(),
+                robot: self.robot.name().into(),
+            })?;
+        for (key, v) in [
+            ("amplitude_rad", amplitude_rad),
+            ("phase_rad", phase_rad),
+            ("bias_rad", bias_rad),
+        ] {
+            if !v.is_finite() {
+                return Err(GaitError::InvalidValue {
+                    key: format!("{name}.{key}"),
+                    value: format!("{v}"),
+                    reason: "must be finite".into(),
+                });
+            }
+        }
+        if amplitude_rad < 0.0 {
+            return Err(GaitError::InvalidValue {
+                key: format!("{name}.amplitude_rad"),
+                value: format!("{amplitude_rad}"),
+                reason: "must not be negative".into(),
+            });
+        }
+        if !(frequency_hz.is_finite() && frequency_hz > 0.0) {
+            return Err(GaitError::InvalidValue {
+                key: format!("{name}.frequency_hz"),
+                value: format!("{frequency_hz}"),
+                reason: "must be finite and positive".into(),
+            });
+        }
+        if let Some((lo, hi)) = self.robot.joints()[joint.0].limits_rad() {
+            for v in [bias_rad - amplitude_rad, bias_rad + amplitude_rad] {
+                if v < lo - 1e-12 || v > hi + 1e-12 {
+                    return Err(GaitError::BeyondLimit {
+                        joint: name.into(),
+                        what: "amplitude + bias".into(),
+                        value_deg: v.to_degrees(),
+                        lower_deg: lo.to_degrees(),
+                        upper_deg: hi.to_degrees(),
+                    });
+                }
+            }
+        }
+        self.oscillators.push(Oscillator {
+            joint,
+            amplitude_rad,
+            frequency_hz,
+            phase_rad,
+            bias_rad,
+        });
+        Ok(self)
+    }
+
+    /// Ramp-in duration, s.
+    pub fn ramp_s(mut self, ramp_s: f64) -> Self {
+        self.ramp_s = ramp_s;
+        self
+    }
+
+    /// The gait.
+    pub fn build(self) -> Result<SinusoidalGait, GaitError> {
+        if !(self.ramp_s.is_finite() && self.ramp_s >= 0.0) {
+            return Err(GaitError::InvalidValue {
+                key: "ramp_s".into(),
+                value: format!("{}", self.ramp_s),
+                reason: "must be finite and not negative".into(),
+            });
+        }
+        let freqs: Vec<f64> = self.oscillators.iter().map(|o| o.frequency_hz).collect();
+        Ok(SinusoidalGait {
+            period_s: common_period_s(&freqs),
+            oscillators: self.oscillators,
+            ramp_s: self.ramp_s,
+        })
+    }
+}
+
+impl JointTrajectory for SinusoidalGait {
+    fn sample(&self, t: f64, out: &mut [JointMotion]) {
+        for m in out.iter_mut() {
+            *m = JointMotion::default();
+        }
+        let (s, ds) = ramp(t, self.ramp_s);
+        for o in &self.oscillators {
+            let omega = TAU * o.frequency_hz;
+            let phase = omega * t + o.phase_rad;
+            let (sin, cos) = phase.sin_cos();
+            if let Some(slot) = out.get_mut(o.joint.0) {
+                *slot = JointMotion {
+                    angle_rad: s * (o.amplitude_rad * sin + o.bias_rad),
+                    rate_rad_s: ds * (o.amplitude_rad * sin + o.bias_rad)
+                        + s * o.amplitude_rad * omega * cos,
+                    stroke_time_s: if o.amplitude_rad > 0.0 {
+                        stroke_time(phase, omega)
+                    } else {
+                        f64::INFINITY
+                    },
+                };
+            }
+        }
+    }
+
+    fn period_s(&self) -> f64 {
+        self.period_s
+    }
+}

@@ -1,0 +1,126 @@
+//! Gait files: the parameters of a [`PatternGait`](crate::PatternGait) in TOML, angles in
+//! degrees (keys say so). Every key is optional; missing keys take the defaults of
+//! [`GaitParams`]. Unknown keys are errors.
+//!
+//! ```toml
+//! pattern = "IV"
+//! direction = "left"
+//! pectoral_frequency_hz = 1.0
+//! head_offset_deg = 30.0
+//! caudal_frequency_hz = 1.0
+//! caudal_amplitude_deg = 12.0
+//!
+//! [joints]            # optional: joint names for another robot
+//! caudal = "tail"
+//! ```
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::error::GaitError;
+use crate::pattern::{GaitParams, JointNames};
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct GaitFile {
+    pattern: Option<String>,
+    direction: Option<String>,
+    caudal_frequency_hz: Option<f64>,
+    caudal_amplitude_deg: Option<f64>,
+    caudal_bias_deg: Option<f64>,
+    pectoral_frequency_hz: Option<f64>,
+    flap_amplitude_deg: Option<f64>,
+    swing_amplitude_deg: Option<f64>,
+    outer_amplitude_ratio: Option<f64>,
+    pectoral_phase_deg: Option<f64>,
+    swing_bias_deg: Option<f64>,
+    head_offset_deg: Option<f64>,
+    ramp_s: Option<f64>,
+    joints: Option<JointsFile>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct JointsFile {
+    caudal: Option<String>,
+    head_yaw: Option<String>,
+    swing: Option<[String; 2]>,
+    flap: Option<[String; 2]>,
+}
+
+/// A parsed gait file: parameters and joint names.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitSpec {
+    /// The parameters (SI units).
+    pub params: GaitParams,
+    /// The joint names.
+    pub joints: JointNames,
+}
+
+impl GaitSpec {
+    /// Parses a gait file's text; `path` labels errors.
+    pub fn from_toml(text: &str, path: &Path) -> Result<GaitSpec, GaitError> {
+        let file: GaitFile = toml::from_str(text).map_err(|e| GaitError::File {
+            path: path.display().to_string(),
+            message: e.to_string().replace('\n', " ").trim().to_string(),
+        })?;
+        let mut p = GaitParams::default();
+        if let Some(s) = &file.pattern {
+            p.pattern = s.parse()?;
+        }
+        if let Some(s) = &file.direction {
+            p.direction = s.parse()?;
+        }
+        let deg = f64::to_radians;
+        macro_rules! set {
+            ($field:ident, $key:ident) => {
+                if let Some(v) = file.$key {
+                    p.$field = v;
+                }
+            };
+            ($field:ident, $key:ident, deg) => {
+                if let Some(v) = file.$key {
+                    p.$field = deg(v);
+                }
+            };
+        }
+        set!(caudal_frequency_hz, caudal_frequency_hz);
+        set!(caudal_amplitude_rad, caudal_amplitude_deg, deg);
+        set!(caudal_bias_rad, caudal_bias_deg, deg);
+        set!(pectoral_frequency_hz, pectoral_frequency_hz);
+        set!(flap_amplitude_rad, flap_amplitude_deg, deg);
+        set!(swing_amplitude_rad, swing_amplitude_deg, deg);
+        set!(outer_amplitude_ratio, outer_amplitude_ratio);
+        set!(pectoral_phase_rad, pectoral_phase_deg, deg);
+        set!(swing_bias_rad, swing_bias_deg, deg);
+        set!(head_offset_rad, head_offset_deg, deg);
+        set!(ramp_s, ramp_s);
+        let mut joints = JointNames::default();
+        if let Some(j) = file.joints {
+            if let Some(v) = j.caudal {
+                joints.caudal = v;
+            }
+            if let Some(v) = j.head_yaw {
+                joints.head_yaw = v;
+            }
+            if let Some(v) = j.swing {
+                joints.swing = v;
+            }
+            if let Some(v) = j.flap {
+                joints.flap = v;
+            }
+        }
+        Ok(GaitSpec { params: p, joints })
+    }
+
+    /// Reads and parses a gait file.
+    pub fn load(path: impl AsRef<Path>) -> Result<GaitSpec, GaitError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| GaitError::File {
+            path: path.display().to_string(),
+            message: format!("cannot read: {e}"),
+        })?;
+        GaitSpec::from_toml(&text, path)
+    }
+}
