@@ -28,7 +28,7 @@ struct Oscillator {
 ///     .joint("pectoral_left_flap", 0.4, 1.5, 0.0, 0.0)?
 ///     .ramp_s(1.0)
 ///     .build()?;
-/// # Ok::<(), tursiops_gait::GaitError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug)]
 #[must_use]
