@@ -25,6 +25,55 @@ pub enum Command {
     Analyze(AnalyzeArgs),
     /// SVG figures: a trajectory with its fitted circle, or yaw rate and radius of a sweep.
     Plot(Box<PlotArgs>),
+    /// The wrench of a force model at one state, and its per-component breakdown.
+    Forces(ForcesArgs),
+    /// The same gait under several force models, side by side.
+    Compare(Box<CompareArgs>),
+}
+
+#[derive(Debug, Args)]
+pub struct ForcesArgs {
+    /// Robot description (default: the embedded dolphin).
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Force model: a model file, `paper` or `none`.
+    #[arg(long, value_name = "M", default_value = "paper")]
+    pub model: String,
+    /// Body-frame twist u,v,w,p,q,r (m/s, rad/s).
+    #[arg(
+        long,
+        value_name = "U,V,W,P,Q,R",
+        default_value = "0.3,0,0,0,0,0",
+        allow_negative_numbers = true
+    )]
+    pub state: String,
+    /// Joint angles, degrees: NAME=DEG,NAME=DEG.
+    #[arg(long, value_name = "NAME=DEG,...", allow_negative_numbers = true)]
+    pub joints: Option<String>,
+    /// Joint rates, degrees per second: NAME=DEG_S,...
+    #[arg(long, value_name = "NAME=DEG_S,...", allow_negative_numbers = true)]
+    pub rates: Option<String>,
+    /// Time since the joints' strokes began, s (Wagner factor, eq. 20); default: long ago.
+    #[arg(long = "stroke-time", value_name = "S", allow_negative_numbers = true)]
+    pub stroke_time_s: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Comma list of force models (files, `paper`, `none`).
+    #[arg(long, value_name = "M,M,...")]
+    pub models: String,
+    #[command(flatten)]
+    pub gait: GaitArgs,
+    /// Worker threads.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print a JSON array.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

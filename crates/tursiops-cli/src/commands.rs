@@ -11,8 +11,8 @@ use serde_json::json;
 use tursiops::SimulationResult;
 use tursiops::robot::JointKind;
 
-use crate::args::{Cli, Command, RobotArgs, SimulateArgs, SweepArgs};
-use crate::case::{Case, Lists, case, load_robot};
+use crate::args::{Cli, Command, CompareArgs, RobotArgs, SimulateArgs, SweepArgs};
+use crate::case::{Case, Lists, case, load_model_spec, load_robot};
 use crate::output::{RunRecord, write_atomic};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -22,6 +22,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Sweep(a) => sweep(*a),
         Command::Analyze(a) => crate::analyze::analyze(a),
         Command::Plot(a) => crate::plot::plot(*a),
+        Command::Forces(a) => crate::forces::forces(a),
+        Command::Compare(a) => compare(*a),
     }
 }
 
@@ -202,6 +204,59 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
             r.speed_m_s,
             if r.settled { "yes" } else { "NO" },
             r.transient_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
+    let (base, lists) = case(&a.gait)?;
+    let (f, h) = single(&lists)?;
+    let names: Vec<&str> = a
+        .models
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    if names.is_empty() {
+        bail!("--models {}: no models", a.models);
+    }
+    let mut cases = Vec::with_capacity(names.len());
+    for name in &names {
+        let mut c = base.with(f, h);
+        c.model = load_model_spec(name)?;
+        c.model.build(&c.robot)?;
+        cases.push(c);
+    }
+    let results = run_cases(&cases, a.threads, !a.json)?;
+    let records: Vec<&RunRecord> = results.iter().map(|(r, _)| r).collect();
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&records)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "pattern {}, pectoral {:.3} Hz, head {:.2} deg",
+        base.params.pattern,
+        f,
+        if base.params.pattern.uses_head() {
+            h
+        } else {
+            0.0
+        }
+    );
+    println!(
+        "{:<24} {:>12} {:>10} {:>9} {:>9} {:>8}",
+        "model", "yaw_rad_s", "radius_m", "radius_BL", "speed_m_s", "settled"
+    );
+    for r in &records {
+        println!(
+            "{:<24} {:>12.5} {:>10.4} {:>9.3} {:>9.4} {:>8}",
+            r.model,
+            r.yaw_rate_rad_s,
+            r.radius_m.unwrap_or(f64::INFINITY),
+            r.radius_bl.unwrap_or(f64::INFINITY),
+            r.speed_m_s,
+            if r.settled { "yes" } else { "NO" }
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -4,6 +4,7 @@ mod analyze;
 mod args;
 mod case;
 mod commands;
+mod forces;
 mod output;
 mod plot;
 

@@ -335,3 +335,109 @@ fn a_gait_file_sets_the_pattern() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn compare_three_theories_gives_three_different_finite_results() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/");
+    let models = format!("{dir}paper-quasi-steady.toml,{dir}resistive.toml,{dir}lighthill.toml");
+    let v = json(&[
+        "compare",
+        "--models",
+        &models,
+        "--pattern",
+        "III",
+        "--head-deg",
+        "30",
+        "--json",
+    ]);
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    let yaw: Vec<f64> = rows
+        .iter()
+        .map(|r| r["yaw_rate_rad_s"].as_f64().unwrap())
+        .collect();
+    let speed: Vec<f64> = rows
+        .iter()
+        .map(|r| r["speed_m_s"].as_f64().unwrap())
+        .collect();
+    assert!(yaw.iter().chain(&speed).all(|v| v.is_finite()), "{v}");
+    for i in 0..3 {
+        for j in i + 1..3 {
+            assert!(
+                (yaw[i] - yaw[j]).abs() > 1e-3 && (speed[i] - speed[j]).abs() > 1e-3,
+                "{v}"
+            );
+        }
+    }
+}
+
+#[test]
+fn forces_reports_a_breakdown_that_adds_up() {
+    let v = json(&[
+        "forces",
+        "--joints",
+        "head_yaw=30,caudal=10",
+        "--rates",
+        "caudal=60",
+        "--json",
+    ]);
+    let total: Vec<f64> = v["force_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let mut sum = [0.0; 3];
+    for c in v["components"].as_array().unwrap() {
+        for (k, s) in sum.iter_mut().enumerate() {
+            *s += c["force_n"][k].as_f64().unwrap();
+        }
+    }
+    for k in 0..3 {
+        assert!((sum[k] - total[k]).abs() < 1e-9, "{v}");
+    }
+    let names: Vec<&str> = v["components"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["component"].as_str().unwrap())
+        .collect();
+    for want in [
+        "caudal_lift",
+        "caudal_drag",
+        "caudal_pressure",
+        "pectoral_left_lift",
+        "head_drag",
+        "body_drag",
+        "moment_damping",
+        "hydrostatics",
+    ] {
+        assert!(names.contains(&want), "{want} missing from {names:?}");
+    }
+    let (code, _, err) = tursiops(&["forces", "--joints", "head_yaw=50"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("head_yaw") && err.contains("40.000"), "{err}");
+}
+
+#[test]
+fn a_model_file_with_an_unknown_component_is_an_error_naming_it() {
+    let dir = std::env::temp_dir().join(format!("tursiops-model-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let m = dir.join("bad.toml");
+    std::fs::write(
+        &m,
+        "name = \"x\"\n[[component]]\ntype = \"vortex-lattice\"\n",
+    )
+    .unwrap();
+    let (code, _, err) = tursiops(&["simulate", "--model", m.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bad.toml") && err.contains("vortex-lattice"),
+        "{err}"
+    );
+    std::fs::write(&m, "name = \"x\"\n[[component]]\ntype = \"resistive\"\nfin_normal_drag_coefficient = 1.0\nfin_tangential_drag_coefficient = 0.0\nbody_cross_flow_coefficient = 1.0\nbody_axial_friction_coefficient = 0.0\nstrip = 3\n").unwrap();
+    let (code, _, err) = tursiops(&["simulate", "--model", m.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("strip"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

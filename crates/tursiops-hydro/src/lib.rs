@@ -22,17 +22,21 @@
 
 mod error;
 mod hydrostatics;
+mod lighthill;
 mod model;
 mod quasi_steady;
+mod resistive;
 mod spec;
 
 pub use error::HydroError;
 pub use hydrostatics::Hydrostatics;
+pub use lighthill::{Lighthill, trailing_edge_force};
 pub use model::{BodyState, Composite, ForceInput, ForceModel, Wrench};
 pub use quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime, drag_coefficient,
     wagner_factor,
 };
+pub use resistive::Resistive;
 pub use spec::{ComponentSpec, ModelSpec};
 
 /// The paper's quasi-steady model file, compiled in (`models/paper-quasi-steady.toml`).

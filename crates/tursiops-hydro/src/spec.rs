@@ -20,10 +20,12 @@ use tursiops_robot::Vec3;
 
 use crate::error::HydroError;
 use crate::hydrostatics::Hydrostatics;
+use crate::lighthill::Lighthill;
 use crate::model::{Composite, ForceModel};
 use crate::quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime,
 };
+use crate::resistive::Resistive;
 
 /// A parsed model file.
 #[derive(Clone, Debug, Deserialize)]
@@ -52,6 +54,50 @@ pub enum ComponentSpec {
     QuasiSteady(QuasiSteadySpec),
     /// Gravity and buoyancy (eqs. 34-39).
     Hydrostatics(HydrostaticsSpec),
+    /// Taylor's resistive theory.
+    Resistive(ResistiveSpec),
+    /// Lighthill's large-amplitude elongated-body theory at the caudal trailing edge.
+    Lighthill(LighthillSpec),
+}
+
+/// Keys of a `type = "resistive"` component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResistiveSpec {
+    /// Normal drag coefficient of the fins.
+    pub fin_normal_drag_coefficient: f64,
+    /// Tangential drag coefficient of the fins.
+    pub fin_tangential_drag_coefficient: f64,
+    /// Cross-flow drag coefficient of the body strips and the head.
+    pub body_cross_flow_coefficient: f64,
+    /// Axial friction coefficient of the body.
+    pub body_axial_friction_coefficient: f64,
+    /// Number of body strips (default 20).
+    #[serde(default = "twenty")]
+    pub strips: usize,
+    /// Resistive forces on the caudal fin (default true).
+    #[serde(default = "yes")]
+    pub include_caudal: bool,
+    /// Resistive forces on the head (default true).
+    #[serde(default = "yes")]
+    pub include_head: bool,
+}
+
+/// Keys of a `type = "lighthill"` component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LighthillSpec {
+    /// Multiplier of the virtual mass pi rho s^2 / 4 (default 1).
+    #[serde(default = "one")]
+    pub virtual_mass_scale: f64,
+}
+
+fn twenty() -> usize {
+    20
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// Keys of a `type = "quasi-steady"` component.
@@ -198,6 +244,56 @@ impl ModelSpec {
                         ));
                     }
                     parts.push(Box::new(q.to_model()));
+                }
+                ComponentSpec::Resistive(r) => {
+                    for (key, v) in [
+                        ("fin_normal_drag_coefficient", r.fin_normal_drag_coefficient),
+                        (
+                            "fin_tangential_drag_coefficient",
+                            r.fin_tangential_drag_coefficient,
+                        ),
+                        ("body_cross_flow_coefficient", r.body_cross_flow_coefficient),
+                        (
+                            "body_axial_friction_coefficient",
+                            r.body_axial_friction_coefficient,
+                        ),
+                    ] {
+                        if !(v.is_finite() && v >= 0.0) {
+                            return Err(self.invalid(
+                                &format!("component[{i}].{key}"),
+                                v,
+                                "must be finite and not negative",
+                            ));
+                        }
+                    }
+                    if r.strips == 0 || r.strips > 10_000 {
+                        return Err(self.invalid(
+                            &format!("component[{i}].strips"),
+                            r.strips as f64,
+                            "must be between 1 and 10000",
+                        ));
+                    }
+                    parts.push(Box::new(Resistive {
+                        fin_normal: r.fin_normal_drag_coefficient,
+                        fin_tangential: r.fin_tangential_drag_coefficient,
+                        body_cross_flow: r.body_cross_flow_coefficient,
+                        body_axial: r.body_axial_friction_coefficient,
+                        strips: r.strips,
+                        include_caudal: r.include_caudal,
+                        include_head: r.include_head,
+                    }));
+                }
+                ComponentSpec::Lighthill(l) => {
+                    if !(l.virtual_mass_scale.is_finite() && l.virtual_mass_scale >= 0.0) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].virtual_mass_scale"),
+                            l.virtual_mass_scale,
+                            "must be finite and not negative",
+                        ));
+                    }
+                    parts.push(Box::new(Lighthill {
+                        virtual_mass_scale: l.virtual_mass_scale,
+                    }));
                 }
                 ComponentSpec::Hydrostatics(_) => {
                     if !(mass_kg.is_finite() && mass_kg >= 0.0) {

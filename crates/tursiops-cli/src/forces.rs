@@ -1,0 +1,120 @@
+//! `tursiops forces`: a force model's wrench at one state, with its breakdown.
+
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use serde_json::json;
+use tursiops::hydro::{BodyState, ForceInput, ForceModel};
+use tursiops::robot::{JointMotion, Kinematics, Vec3};
+
+use crate::args::ForcesArgs;
+use crate::case::{load_model_spec, load_robot, parse_list};
+
+fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
+    s.split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let (name, v) = p
+                .split_once('=')
+                .with_context(|| format!("{flag} {s}: `{p}` is not NAME=VALUE"))?;
+            let v: f64 = v
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .with_context(|| format!("{flag} {s}: `{v}` is not a finite number"))?;
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
+}
+
+pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
+    let robot = load_robot(a.robot.as_ref())?;
+    let spec = load_model_spec(&a.model)?;
+    let model = spec.build(&robot)?;
+    let s = parse_list("--state", &a.state)?;
+    if s.len() != 6 {
+        bail!("--state {}: expected six numbers u,v,w,p,q,r", a.state);
+    }
+    let stroke = a.stroke_time_s.unwrap_or(f64::INFINITY);
+    if stroke.is_nan() || stroke < 0.0 {
+        bail!("--stroke-time {stroke}: must not be negative");
+    }
+    let mut motions = vec![JointMotion::default(); robot.joints().len()];
+    for (flag, list, is_rate) in [("--joints", &a.joints, false), ("--rates", &a.rates, true)] {
+        if let Some(list) = list {
+            for (name, deg) in named_values(flag, list)? {
+                let id = robot.joint_id(&name).map_err(|_| {
+                    anyhow::anyhow!("{flag}: robot `{}` has no joint `{name}`", robot.name())
+                })?;
+                let joint = &robot.joints()[id.0];
+                let m = &mut motions[id.0];
+                if is_rate {
+                    m.rate_rad_s = deg.to_radians();
+                    m.stroke_time_s = stroke;
+                } else {
+                    if let Some((lo, hi)) = joint.limits_rad()
+                        && (deg.to_radians() < lo - 1e-12 || deg.to_radians() > hi + 1e-12)
+                    {
+                        bail!(
+                            "{flag}: joint `{name}` = {deg} deg is beyond its limit [{:.3}, {:.3}] deg",
+                            lo.to_degrees(),
+                            hi.to_degrees()
+                        );
+                    }
+                    m.angle_rad = deg.to_radians();
+                }
+            }
+        }
+    }
+    let mut kin = Kinematics::new(&robot);
+    kin.update(&robot, &motions);
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(s[0], s[1], s[2]),
+        angular_velocity_rad_s: Vec3::new(s[3], s[4], s[5]),
+        ..BodyState::default()
+    };
+    let input = ForceInput {
+        robot: &robot,
+        kinematics: &kin,
+        body: &body,
+        time_s: 0.0,
+    };
+    let total = model.wrench(&input);
+    let mut parts = Vec::new();
+    model.for_each_component(&input, &mut |name, w| parts.push((name.to_string(), w)));
+    if a.json {
+        let comp: Vec<_> = parts
+            .iter()
+            .map(|(n, w)| json!({"component": n, "force_n": [w.force.x, w.force.y, w.force.z], "torque_n_m": [w.torque.x, w.torque.y, w.torque.z]}))
+            .collect();
+        let v = json!({
+            "model": spec.name,
+            "state": {"u_m_s": s[0], "v_m_s": s[1], "w_m_s": s[2], "p_rad_s": s[3], "q_rad_s": s[4], "r_rad_s": s[5]},
+            "force_n": [total.force.x, total.force.y, total.force.z],
+            "torque_n_m": [total.torque.x, total.torque.y, total.torque.z],
+            "components": comp,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "model {} at u,v,w = {:.3},{:.3},{:.3} m/s, p,q,r = {:.3},{:.3},{:.3} rad/s (body frame)",
+        spec.name, s[0], s[1], s[2], s[3], s[4], s[5]
+    );
+    println!(
+        "{:<26} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "component", "Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm"
+    );
+    for (n, w) in parts
+        .iter()
+        .chain(std::iter::once(&("total".to_string(), total)))
+    {
+        println!(
+            "{:<26} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4}",
+            n, w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
