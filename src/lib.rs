@@ -14,7 +14,9 @@
 //! # Ok::<(), tursiops::Error>(())
 //! ```
 
+pub mod calibrate;
 mod error;
+pub mod reference;
 mod simulation;
 
 pub use error::Error;

@@ -75,6 +75,8 @@ pub struct SimulationResult {
     pub kinetic_energy_end_j: f64,
     /// The final state.
     pub final_state: State,
+    /// Integrator steps taken (accepted steps for Dormand-Prince).
+    pub steps: usize,
 }
 
 /// A simulation: robot + force model + gait + integrator. Build it with the consuming
@@ -92,6 +94,7 @@ pub struct Simulation {
     initial_twist: [f64; 6],
     initial_heading_rad: f64,
     record_every: usize,
+    metrics_window_s: Option<f64>,
 }
 
 impl Simulation {
@@ -125,6 +128,7 @@ impl Simulation {
             initial_twist: [0.0; 6],
             initial_heading_rad: 0.0,
             record_every: 10,
+            metrics_window_s: None,
         }
     }
 
@@ -196,6 +200,14 @@ impl Simulation {
     #[must_use]
     pub fn initial_heading_rad(mut self, psi: f64) -> Simulation {
         self.initial_heading_rad = psi;
+        self
+    }
+
+    /// Average the metrics over a fixed final window of this length, s, instead of the
+    /// steady cycles the detector finds (see `MetricsOptions::window_s`).
+    #[must_use]
+    pub fn metrics_window_s(mut self, w: f64) -> Simulation {
+        self.metrics_window_s = Some(w);
         self
     }
 
@@ -301,7 +313,7 @@ impl Simulation {
                     .push(dynamics.kinetic_energy(&lin, &ang));
             }
         };
-        match self.integrator {
+        let taken = match self.integrator {
             IntegratorKind::Rk4 => integrate(
                 &mut sim,
                 &mut Rk4,
@@ -310,7 +322,8 @@ impl Simulation {
                 self.dt_s,
                 steps,
                 &mut record,
-            )?,
+            )
+            .map(|()| steps)?,
             IntegratorKind::Euler => integrate(
                 &mut sim,
                 &mut SemiImplicitEuler,
@@ -319,7 +332,8 @@ impl Simulation {
                 self.dt_s,
                 steps,
                 &mut record,
-            )?,
+            )
+            .map(|()| steps)?,
             IntegratorKind::Dopri5 { rtol, atol } => {
                 // Output at every record interval, hit exactly; the steps in between are
                 // chosen by the error control.
@@ -332,9 +346,10 @@ impl Simulation {
                 };
                 dopri.integrate(&mut sim, &mut y, 0.0, dt_out, n, |k, t, y| {
                     record(k * every, t, y)
-                })?
+                })?;
+                dopri.accepted
             }
-        }
+        };
         let final_state = State(y);
         let e1 = dynamics.kinetic_energy(
             &final_state.linear_velocity(),
@@ -348,7 +363,10 @@ impl Simulation {
                 y: &traj.y_m,
                 yaw: Some(&traj.yaw_rad),
             },
-            &MetricsOptions::new(period, self.robot.body_length_m()),
+            &MetricsOptions {
+                window_s: self.metrics_window_s,
+                ..MetricsOptions::new(period, self.robot.body_length_m())
+            },
         )?;
         Ok(SimulationResult {
             trajectory: traj,
@@ -357,6 +375,7 @@ impl Simulation {
             kinetic_energy_start_j: e0,
             kinetic_energy_end_j: e1,
             final_state,
+            steps: taken,
         })
     }
 }

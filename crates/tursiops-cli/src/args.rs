@@ -29,6 +29,81 @@ pub enum Command {
     Forces(ForcesArgs),
     /// The same gait under several force models, side by side.
     Compare(Box<CompareArgs>),
+    /// Reported against simulated turning results (default: the paper's, embedded).
+    Validate(ValidateArgs),
+    /// Fit named parameters of a model to reported series and/or measured points.
+    Calibrate(CalibrateArgs),
+    /// Steps per second on a standard case (dolphin, Pattern IV, 1 Hz, head 30 deg, dt 1 ms, 60 s).
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Integrator to time (default: every native one).
+    #[arg(long, value_enum)]
+    pub integrator: Option<IntegratorArg>,
+    /// Runs per integrator; the fastest is reported.
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub repeat: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Reference file (`[[series]]`, see reference/paper-turning.toml); default: the paper's.
+    #[arg(long, value_name = "FILE")]
+    pub reference: Option<PathBuf>,
+    /// Robot description (default: the embedded dolphin).
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Force model (default: the embedded, calibrated paper model).
+    #[arg(long, value_name = "M", default_value = "paper")]
+    pub model: String,
+    /// Exit with status 1 when any relative error exceeds X.
+    #[arg(
+        long = "max-rel-error",
+        value_name = "X",
+        allow_negative_numbers = true
+    )]
+    pub max_rel_error: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// Data: a reference file (`[[series]]`) and/or measurements (`[[point]]`).
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// Comma list of the parameters to fit (see `--list`).
+    #[arg(long, value_name = "NAME,...")]
+    pub free: String,
+    /// Robot description (default: the embedded dolphin).
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Starting model.
+    #[arg(long, value_name = "M", default_value = "paper")]
+    pub model: String,
+    /// Write the calibrated model file here.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Maximum Levenberg-Marquardt iterations.
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    pub iterations: usize,
+    /// Simulated duration of each case, s.
+    #[arg(
+        long = "duration",
+        value_name = "S",
+        default_value_t = 120.0,
+        allow_negative_numbers = true
+    )]
+    pub duration_s: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

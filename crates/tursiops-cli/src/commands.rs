@@ -11,7 +11,9 @@ use serde_json::json;
 use tursiops::SimulationResult;
 use tursiops::robot::JointKind;
 
-use crate::args::{Cli, Command, CompareArgs, RobotArgs, SimulateArgs, SweepArgs};
+use crate::args::{
+    BenchArgs, Cli, Command, CompareArgs, IntegratorArg, RobotArgs, SimulateArgs, SweepArgs,
+};
 use crate::case::{Case, Lists, case, load_model_spec, load_robot};
 use crate::output::{RunRecord, write_atomic};
 
@@ -24,6 +26,9 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Plot(a) => crate::plot::plot(*a),
         Command::Forces(a) => crate::forces::forces(a),
         Command::Compare(a) => compare(*a),
+        Command::Validate(a) => crate::validate::validate(a),
+        Command::Calibrate(a) => crate::validate::calibrate(a),
+        Command::Bench(a) => bench(a),
     }
 }
 
@@ -258,6 +263,91 @@ fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
             r.speed_m_s,
             if r.settled { "yes" } else { "NO" }
         );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
+    use tursiops::dynamics::IntegratorKind;
+    use tursiops::{GaitParams, Pattern, Simulation};
+    if a.repeat == 0 {
+        bail!("--repeat 0: must be at least 1");
+    }
+    let kinds: Vec<(&str, IntegratorKind)> = match a.integrator {
+        None => vec![
+            ("rk4", IntegratorKind::Rk4),
+            ("euler", IntegratorKind::Euler),
+            (
+                "dopri5",
+                IntegratorKind::Dopri5 {
+                    rtol: 1e-8,
+                    atol: 1e-10,
+                },
+            ),
+        ],
+        Some(IntegratorArg::Rk4) => vec![("rk4", IntegratorKind::Rk4)],
+        Some(IntegratorArg::Euler) => vec![("euler", IntegratorKind::Euler)],
+        Some(IntegratorArg::Dopri5) => vec![(
+            "dopri5",
+            IntegratorKind::Dopri5 {
+                rtol: 1e-8,
+                atol: 1e-10,
+            },
+        )],
+        Some(IntegratorArg::Rapier) => {
+            bail!("--integrator rapier: the rapier backend is not implemented yet (issue #4)")
+        }
+    };
+    let gait = GaitParams {
+        pattern: Pattern::HeadAndFins,
+        pectoral_frequency_hz: 1.0,
+        head_offset_rad: 30f64.to_radians(),
+        ..GaitParams::default()
+    };
+    let mut rows = Vec::new();
+    for (name, kind) in kinds {
+        let mut best = f64::INFINITY;
+        let mut steps = 0;
+        for _ in 0..a.repeat {
+            let sim = Simulation::dolphin()?
+                .gait(gait)
+                .integrator(kind)
+                .dt_s(1e-3)
+                .duration_s(60.0);
+            let t0 = std::time::Instant::now();
+            let r = sim.run()?;
+            best = best.min(t0.elapsed().as_secs_f64());
+            steps = r.steps;
+        }
+        rows.push(json!({
+            "integrator": name,
+            "steps": steps,
+            "seconds": best,
+            "steps_per_second": steps as f64 / best,
+            "us_per_step": best * 1e6 / steps as f64,
+        }));
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        println!(
+            "standard case: dolphin, Pattern IV, pectoral 1 Hz, head 30 deg, dt 1 ms, 60 s simulated (best of {})",
+            a.repeat
+        );
+        println!(
+            "{:<10} {:>8} {:>12} {:>16} {:>12}",
+            "integrator", "steps", "seconds", "steps_per_second", "us_per_step"
+        );
+        for r in &rows {
+            println!(
+                "{:<10} {:>8} {:>12.4} {:>16.0} {:>12.3}",
+                r["integrator"].as_str().unwrap_or(""),
+                r["steps"],
+                r["seconds"].as_f64().unwrap_or(f64::NAN),
+                r["steps_per_second"].as_f64().unwrap_or(f64::NAN),
+                r["us_per_step"].as_f64().unwrap_or(f64::NAN)
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -7,6 +7,7 @@ mod commands;
 mod forces;
 mod output;
 mod plot;
+mod validate;
 
 use std::process::ExitCode;
 

@@ -92,6 +92,10 @@ pub struct QuasiSteady {
     /// Multiplier of the empirical drag law `C_D = 15.4 Re^-0.4` (eqs. 9, 23, 28, 32);
     /// 1 reproduces the paper.
     pub drag_scale: f64,
+    /// Oswald efficiency e of the induced drag of lifting fins,
+    /// `C_Di = C_L^2 / (pi AR e)` along the inflow (Prandtl's lifting-line result); 0 (the
+    /// paper) leaves it out.
+    pub induced_drag_efficiency: f64,
 }
 
 impl Default for QuasiSteady {
@@ -104,6 +108,7 @@ impl Default for QuasiSteady {
             head_velocity: HeadVelocity::default(),
             moment_damping_n_m_s2: Vec3::new(0.05, 0.5, 0.5),
             drag_scale: 1.0,
+            induced_drag_efficiency: 0.0,
         }
     }
 }
@@ -164,6 +169,7 @@ impl QuasiSteady {
         };
         let u2 = inflow.norm_squared();
         let mut lift = Vec3::zeros();
+        let mut induced = Vec3::zeros();
         if u2 > 0.0 {
             let u = u2.sqrt();
             let uhat = inflow / u;
@@ -201,6 +207,12 @@ impl QuasiSteady {
                     }
                 };
                 lift = magnitude * dir;
+                if self.induced_drag_efficiency > 0.0 {
+                    let q = 0.5 * rho * s * u2;
+                    let cl = magnitude / q;
+                    let cdi = cl * cl / (std::f64::consts::PI * ar * self.induced_drag_efficiency);
+                    induced = -q * cdi * uhat;
+                }
             }
         }
         // Pressure, eqs. 15-16, on the caudal fin only.
@@ -222,7 +234,7 @@ impl QuasiSteady {
         };
         FinForces {
             lift,
-            drag,
+            drag: drag + induced,
             pressure,
         }
     }

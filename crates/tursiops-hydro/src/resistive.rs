@@ -33,6 +33,9 @@ pub struct Resistive {
     pub include_caudal: bool,
     /// Whether the head gets resistive forces.
     pub include_head: bool,
+    /// Cross-flow drag coefficient of the head (its side area meets the flow when it is
+    /// yawed: the yawed head's larger frontal area).
+    pub head_cross_flow: f64,
 }
 
 impl Default for Resistive {
@@ -45,6 +48,7 @@ impl Default for Resistive {
             strips: 20,
             include_caudal: true,
             include_head: true,
+            head_cross_flow: 1.2,
         }
     }
 }
@@ -89,7 +93,7 @@ impl Resistive {
             let axis = k.normal; // the head link's x axis
             let va = axis * axis.dot(&v);
             let side_area = head.reynolds_length_m * robot.body.height_m;
-            let f = quad(self.body_cross_flow, side_area, rho, v - va)
+            let f = quad(self.head_cross_flow, side_area, rho, v - va)
                 + quad(self.body_axial, head.area_m2, rho, va);
             sink("head_resistive", Wrench::at_point(f, k.position_m));
         }

@@ -39,11 +39,18 @@ pub struct ModelSpec {
     /// Where calibrated numbers came from (written by `tursiops calibrate`).
     #[serde(default)]
     pub provenance: Option<toml::Table>,
+    /// Gait parameters that the model was calibrated with (keys of a gait file); the CLI
+    /// uses them as defaults under any gait file or flag.
+    #[serde(default)]
+    pub gait_defaults: Option<toml::Table>,
     /// The summed components.
     #[serde(default, rename = "component")]
     pub components: Vec<ComponentSpec>,
     #[serde(skip)]
     path: PathBuf,
+    /// The file's text as a TOML table, for tools that edit and rewrite it.
+    #[serde(skip)]
+    raw: toml::Table,
 }
 
 /// One component of a model file, selected by its `type` key.
@@ -81,6 +88,9 @@ pub struct ResistiveSpec {
     /// Resistive forces on the head (default true).
     #[serde(default = "yes")]
     pub include_head: bool,
+    /// Cross-flow drag coefficient of the head (default: the body's).
+    #[serde(default)]
+    pub head_cross_flow_coefficient: Option<f64>,
 }
 
 /// Keys of a `type = "lighthill"` component.
@@ -124,6 +134,9 @@ pub struct QuasiSteadySpec {
     /// Multiplier of the drag law (1 = paper).
     #[serde(default = "one")]
     pub drag_scale: f64,
+    /// Oswald efficiency of the fins' induced drag; 0 (default, the paper) leaves it out.
+    #[serde(default)]
+    pub induced_drag_efficiency: f64,
 }
 
 /// Keys of a `type = "hydrostatics"` component (none yet; the mass and volume come from
@@ -167,6 +180,7 @@ impl ModelSpec {
             message: e.to_string().replace('\n', " ").trim().to_string(),
         })?;
         spec.path = path.to_path_buf();
+        spec.raw = toml::from_str(text).unwrap_or_default();
         Ok(spec)
     }
 
@@ -195,9 +209,26 @@ impl ModelSpec {
             name: "none".into(),
             description: "no fluid forces: a coasting Kirchhoff body".into(),
             provenance: None,
+            gait_defaults: None,
             components: Vec::new(),
             path: PathBuf::from("none"),
+            raw: toml::Table::new(),
         }
+    }
+
+    /// The file as a TOML table (what `calibrate` edits and writes back).
+    #[must_use]
+    pub fn table(&self) -> &toml::Table {
+        &self.raw
+    }
+
+    /// Parses a model from a TOML table (as edited from [`ModelSpec::table`]).
+    pub fn from_table(table: &toml::Table, path: &Path) -> Result<ModelSpec, HydroError> {
+        let text = toml::to_string(table).map_err(|e| HydroError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        ModelSpec::from_toml(&text, path)
     }
 
     /// The file this spec came from.
@@ -243,6 +274,14 @@ impl ModelSpec {
                             "must be finite and not negative",
                         ));
                     }
+                    if !(q.induced_drag_efficiency.is_finite() && q.induced_drag_efficiency >= 0.0)
+                    {
+                        return Err(self.invalid(
+                            &format!("component[{i}].induced_drag_efficiency"),
+                            q.induced_drag_efficiency,
+                            "must be finite and not negative",
+                        ));
+                    }
                     parts.push(Box::new(q.to_model()));
                 }
                 ComponentSpec::Resistive(r) => {
@@ -281,6 +320,9 @@ impl ModelSpec {
                         strips: r.strips,
                         include_caudal: r.include_caudal,
                         include_head: r.include_head,
+                        head_cross_flow: r
+                            .head_cross_flow_coefficient
+                            .unwrap_or(r.body_cross_flow_coefficient),
                     }));
                 }
                 ComponentSpec::Lighthill(l) => {
@@ -330,6 +372,7 @@ impl QuasiSteadySpec {
             head_velocity: self.head_velocity.into(),
             moment_damping_n_m_s2: Vec3::from(self.moment_damping_n_m_s2),
             drag_scale: self.drag_scale,
+            induced_drag_efficiency: self.induced_drag_efficiency,
         }
     }
 }

@@ -31,6 +31,10 @@ pub struct MetricsOptions {
     pub speed_tolerance_m_s: f64,
     /// Relative tolerance on both, as a fraction of the final value. Default 0.01.
     pub relative_tolerance: f64,
+    /// When set, average over the last whole cycles spanning at least this time, s,
+    /// whatever the steady-state detection says (a fixed window makes the metrics smooth
+    /// functions of the parameters, as calibration needs). `settled` is still reported.
+    pub window_s: Option<f64>,
     /// Cycles that define the final state; at least twice as many must lie within the
     /// tolerance band of it for the run to count as settled. Default 3.
     pub stable_cycles: usize,
@@ -47,6 +51,7 @@ impl MetricsOptions {
             speed_tolerance_m_s: 1e-3,
             relative_tolerance: 0.01,
             stable_cycles: 3,
+            window_s: None,
         }
     }
 }
@@ -234,7 +239,13 @@ pub fn turning_metrics(
     };
     let start = (steady >= 2 * need && drift_ok).then_some(k_start);
     let settled = start.is_some();
-    let first = start.unwrap_or(cycles / 2).min(cycles - 1);
+    let first = match opts.window_s {
+        Some(w) if w.is_finite() && w > 0.0 => {
+            cycles.saturating_sub(((w / opts.period_s).ceil() as usize).max(1))
+        }
+        _ => start.unwrap_or(cycles / 2),
+    }
+    .min(cycles - 1);
     let used = cycles - first;
     let (ta, tb) = (bounds[first], bounds[cycles]);
     let yaw_rate = (psi[cycles] - psi[first]) / (tb - ta);

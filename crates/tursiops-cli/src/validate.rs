@@ -1,0 +1,264 @@
+//! `tursiops validate` and `tursiops calibrate`.
+
+use std::io::IsTerminal;
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::bail;
+use serde_json::json;
+use tursiops::calibrate::{Setup, calibrate as fit, calibrated_model, validate as check};
+use tursiops::reference::Reference;
+
+use crate::args::{CalibrateArgs, ValidateArgs};
+use crate::case::{load_model_spec, load_robot};
+use crate::output::{finite, write_atomic};
+
+fn load_reference(path: Option<&Path>) -> anyhow::Result<Reference> {
+    Ok(match path {
+        Some(p) => Reference::load(p)?,
+        None => Reference::paper()?,
+    })
+}
+
+pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
+    let reference = load_reference(a.reference.as_deref())?;
+    if reference.series.is_empty() {
+        bail!(
+            "{}: no [[series]] to validate against",
+            a.reference
+                .as_ref()
+                .map_or("reference".into(), |p| p.display().to_string())
+        );
+    }
+    if let Some(x) = a.max_rel_error
+        && !(x.is_finite() && x > 0.0)
+    {
+        bail!("--max-rel-error {x}: must be a finite positive number");
+    }
+    let robot = load_robot(a.robot.as_ref())?;
+    let spec = load_model_spec(&a.model)?;
+    let setup = Setup::new(robot, &spec);
+    let checks = check(&setup, &reference)?;
+    let mut worst: f64 = 0.0;
+    let mut sum2 = 0.0;
+    let mut n = 0;
+    for c in &checks {
+        for e in c.relative_errors() {
+            worst = worst.max(e.abs());
+            sum2 += e * e;
+            n += 1;
+        }
+    }
+    let rms = (sum2 / n.max(1) as f64).sqrt();
+    // Pattern I against II at the same frequencies: faster and tighter.
+    let by_name = |n: &str| checks.iter().find(|c| c.name == n);
+    let i_beats_ii = match (by_name("I"), by_name("II")) {
+        (Some(i), Some(ii)) if i.cases.len() == ii.cases.len() => {
+            Some(i.cases.iter().zip(&ii.cases).all(|((_, a), (_, b))| {
+                a.yaw_rate_rad_s > b.yaw_rate_rad_s && a.radius_m < b.radius_m
+            }))
+        }
+        _ => None,
+    };
+    if a.json {
+        let series: Vec<_> = checks
+            .iter()
+            .map(|c| {
+                let e = c.relative_errors();
+                json!({
+                    "name": c.name, "pattern": c.pattern, "sweep": c.sweep,
+                    "cases": c.cases.iter().map(|(v, m)| json!({"value": v, "yaw_rate_rad_s": m.yaw_rate_rad_s, "radius_m": finite(m.radius_m), "speed_m_s": m.speed_m_s, "settled": m.settled})).collect::<Vec<_>>(),
+                    "yaw_rate_rad_s": {"reported": [c.yaw_reported.0, c.yaw_reported.1], "simulated": [c.yaw_simulated.0, c.yaw_simulated.1], "relative_error": [e[0], e[1]]},
+                    "radius_m": {"reported": [c.radius_reported.0, c.radius_reported.1], "simulated": [finite(c.radius_simulated.0), finite(c.radius_simulated.1)], "relative_error": [e[2], e[3]]},
+                    "trend_holds": c.trend_holds,
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(
+                &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst, "pattern_i_faster_and_tighter_than_ii": i_beats_ii})
+            )?
+        );
+    } else {
+        println!(
+            "model {} against {}",
+            spec.name,
+            a.reference
+                .as_ref()
+                .map_or("the paper's reported results (embedded)".into(), |p| p
+                    .display()
+                    .to_string())
+        );
+        println!(
+            "{:<6} {:<10} {:>10} {:>10} {:>8}   {:>10} {:>10} {:>8}   trend",
+            "series",
+            "quantity",
+            "reported",
+            "simulated",
+            "rel_err",
+            "reported",
+            "simulated",
+            "rel_err"
+        );
+        for c in &checks {
+            let e = c.relative_errors();
+            println!(
+                "{:<6} {:<10} {:>10.4} {:>10.4} {:>+8.3}   {:>10.4} {:>10.4} {:>+8.3}   {}",
+                c.name,
+                "yaw rate",
+                c.yaw_reported.0,
+                c.yaw_simulated.0,
+                e[0],
+                c.yaw_reported.1,
+                c.yaw_simulated.1,
+                e[1],
+                if c.trend_holds { "holds" } else { "BROKEN" }
+            );
+            println!(
+                "{:<6} {:<10} {:>10.4} {:>10.4} {:>+8.3}   {:>10.4} {:>10.4} {:>+8.3}",
+                "",
+                "radius",
+                c.radius_reported.0,
+                c.radius_simulated.0,
+                e[2],
+                c.radius_reported.1,
+                c.radius_simulated.1,
+                e[3]
+            );
+        }
+        println!("(min columns, then max columns; yaw rate in rad/s, radius in m)");
+        println!(
+            "RMS relative error {:.3}, worst {:.3} over {n} numbers",
+            rms, worst
+        );
+        if let Some(b) = i_beats_ii {
+            println!(
+                "Pattern I faster and tighter than Pattern II at every frequency: {}",
+                if b { "yes" } else { "NO" }
+            );
+        }
+    }
+    if let Some(x) = a.max_rel_error
+        && worst > x
+    {
+        eprintln!(
+            "tursiops: validation failed: worst relative error {worst:.4} exceeds --max-rel-error {x}"
+        );
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
+    let reference = Reference::load(&a.data)?;
+    let robot = load_robot(a.robot.as_ref())?;
+    let spec = load_model_spec(&a.model)?;
+    if !(a.duration_s.is_finite() && a.duration_s > 10.0) {
+        bail!(
+            "--duration {}: must be finite and longer than 10 s",
+            a.duration_s
+        );
+    }
+    let mut setup = Setup::new(robot, &spec);
+    setup.duration_s = a.duration_s;
+    setup.window_s = Some(0.4 * a.duration_s);
+    let free: Vec<String> = a
+        .free
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if free.len() > 8 {
+        bail!("--free: {} parameters; at most 8 can be fitted", free.len());
+    }
+    let tty = std::io::stderr().is_terminal();
+    let cal = fit(
+        &mut setup,
+        &reference,
+        &free,
+        a.iterations,
+        &mut |k, rms| {
+            if tty || !a.json {
+                eprintln!("tursiops: calibrate: iteration {k}: RMS relative error {rms:.4}");
+            }
+        },
+    )?;
+    if let Some(out) = &a.out {
+        let when = std::process::Command::new("date")
+            .arg("-u")
+            .arg("+%Y-%m-%dT%H:%M:%SZ")
+            .output()
+            .ok()
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .map(|s| s.trim().to_string())
+            .unwrap_or_default();
+        let text = calibrated_model(&setup, &cal, &a.data, &when);
+        let mut inputs: Vec<&Path> = vec![a.data.as_path()];
+        let mp = Path::new(&a.model);
+        if mp.exists() {
+            inputs.push(mp);
+        }
+        write_atomic(
+            out,
+            format!(
+                "# Written by `tursiops calibrate --data {} --free {}`.\n{text}",
+                a.data.display(),
+                a.free
+            )
+            .as_bytes(),
+            &inputs,
+        )?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({
+                "free": cal.names, "initial": cal.initial, "values": cal.values,
+                "std_errors": cal.std_errors.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
+                "correlation": cal.correlation.iter().map(|r| r.iter().map(|v| finite(*v)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                "residuals": cal.residuals, "rms_relative_error": cal.rms, "iterations": cal.iterations,
+                "unidentifiable": cal.unidentifiable,
+            }))?
+        );
+    } else {
+        println!(
+            "fitted {} parameters to {} in {} iterations: RMS relative error {:.4}",
+            cal.names.len(),
+            a.data.display(),
+            cal.iterations,
+            cal.rms
+        );
+        for (k, n) in cal.names.iter().enumerate() {
+            println!(
+                "  {:<28} {:>12.6} +- {:<12.3e} (start {:.6})",
+                n, cal.values[k], cal.std_errors[k], cal.initial[k]
+            );
+        }
+        if cal.names.len() > 1 {
+            println!("  correlations:");
+            for (k, row) in cal.correlation.iter().enumerate() {
+                println!(
+                    "    {:<28} {}",
+                    cal.names[k],
+                    row.iter()
+                        .map(|v| format!("{v:>6.2}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                );
+            }
+        }
+        println!(
+            "  residuals: {}",
+            cal.residuals
+                .iter()
+                .map(|v| format!("{v:+.3}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        for u in &cal.unidentifiable {
+            println!("  NOT IDENTIFIABLE: {u}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,703 @@
+//! Validation against reported results and calibration of free parameters.
+//!
+//! A *setup* is a robot and a model file as a TOML table; the model file's
+//! `[gait_defaults]` hold the gait parameters the paper leaves out. Parameters are named
+//! (see [`PARAMETERS`]) and live in that table, so a calibrated model is written back as a
+//! model file that records what was fitted, to what, and when.
+//!
+//! Calibration minimises the relative errors of the reported numbers by
+//! Levenberg-Marquardt (Marquardt's diagonal scaling, forward-difference Jacobian, bounds by
+//! projection), with the normal equations solved by faer. For smooth residuals the
+//! turning metrics are taken over a fixed window (the last 40% of each run) rather than
+//! from the steady-state detector, whose discrete transient end would make the cost
+//! piecewise constant.
+
+use std::path::{Path, PathBuf};
+
+use faer::Mat;
+use faer::linalg::solvers::{DenseSolveCore, Solve};
+use rayon::prelude::*;
+use tursiops_dynamics::{DynamicsOptions, IntegratorKind};
+use tursiops_gait::{GaitParams, GaitSpec, Pattern};
+use tursiops_hydro::ModelSpec;
+use tursiops_metrics::TurningMetrics;
+use tursiops_robot::Robot;
+
+use crate::error::Error;
+use crate::reference::{Reference, Series};
+use crate::simulation::Simulation;
+
+/// A free parameter: name, where it lives, its physical bounds, its unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameter {
+    /// Name used by `--free`.
+    pub name: &'static str,
+    /// Where it lives in the model file.
+    pub location: &'static str,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+}
+
+/// The parameters `calibrate` can fit.
+pub const PARAMETERS: &[Parameter] = &[
+    Parameter {
+        name: "caudal_frequency_hz",
+        location: "gait_defaults.caudal_frequency_hz",
+        lower: 0.1,
+        upper: 5.0,
+    },
+    Parameter {
+        name: "caudal_amplitude_deg",
+        location: "gait_defaults.caudal_amplitude_deg",
+        lower: 1.0,
+        upper: 45.0,
+    },
+    Parameter {
+        name: "flap_amplitude_deg",
+        location: "gait_defaults.flap_amplitude_deg",
+        lower: 0.0,
+        upper: 60.0,
+    },
+    Parameter {
+        name: "swing_amplitude_deg",
+        location: "gait_defaults.swing_amplitude_deg",
+        lower: 0.0,
+        upper: 60.0,
+    },
+    Parameter {
+        name: "outer_amplitude_ratio",
+        location: "gait_defaults.outer_amplitude_ratio",
+        lower: 0.0,
+        upper: 1.0,
+    },
+    Parameter {
+        name: "pectoral_phase_deg",
+        location: "gait_defaults.pectoral_phase_deg",
+        lower: -360.0,
+        upper: 360.0,
+    },
+    Parameter {
+        name: "swing_bias_deg",
+        location: "gait_defaults.swing_bias_deg",
+        lower: -50.0,
+        upper: 50.0,
+    },
+    Parameter {
+        name: "moment_damping_yaw",
+        location: "quasi-steady moment_damping_n_m_s2[2]",
+        lower: 0.0,
+        upper: 50.0,
+    },
+    Parameter {
+        name: "drag_scale",
+        location: "quasi-steady drag_scale",
+        lower: 0.05,
+        upper: 20.0,
+    },
+    Parameter {
+        name: "induced_drag_efficiency",
+        location: "quasi-steady induced_drag_efficiency",
+        lower: 0.05,
+        upper: 2.0,
+    },
+    Parameter {
+        name: "cross_flow_coefficient",
+        location: "resistive body_cross_flow_coefficient",
+        lower: 0.0,
+        upper: 20.0,
+    },
+    Parameter {
+        name: "head_cross_flow_coefficient",
+        location: "resistive head_cross_flow_coefficient",
+        lower: 0.0,
+        upper: 20.0,
+    },
+    Parameter {
+        name: "virtual_mass_scale",
+        location: "lighthill virtual_mass_scale",
+        lower: 0.0,
+        upper: 5.0,
+    },
+];
+
+/// Looks a parameter up by name.
+pub fn parameter(name: &str) -> Result<&'static Parameter, Error> {
+    PARAMETERS
+        .iter()
+        .find(|p| p.name == name)
+        .ok_or_else(|| Error::InvalidValue {
+            key: "--free".into(),
+            value: name.into(),
+            reason: format!(
+                "unknown parameter; known: {}",
+                PARAMETERS
+                    .iter()
+                    .map(|p| p.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })
+}
+
+fn component<'t>(table: &'t mut toml::Table, kind: &str) -> Option<&'t mut toml::Table> {
+    table
+        .get_mut("component")?
+        .as_array_mut()?
+        .iter_mut()
+        .filter_map(|c| c.as_table_mut())
+        .find(|c| c.get("type").and_then(|t| t.as_str()) == Some(kind))
+}
+
+fn as_f64(v: &toml::Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
+/// A setup: the robot and a model file as a table.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    /// The robot.
+    pub robot: Robot,
+    /// The model file.
+    pub model: toml::Table,
+    /// Where the model came from (labels errors).
+    pub model_path: PathBuf,
+    /// Simulated duration of each case, s (default 120).
+    pub duration_s: f64,
+    /// Dormand-Prince tolerance (default 1e-7).
+    pub rtol: f64,
+    /// Fixed averaging window, s, or `None` for the steady-state detector.
+    pub window_s: Option<f64>,
+}
+
+impl Setup {
+    /// The dolphin under the model file `spec`.
+    pub fn new(robot: Robot, spec: &ModelSpec) -> Setup {
+        Setup {
+            robot,
+            model: spec.table().clone(),
+            model_path: spec.path().to_path_buf(),
+            duration_s: 120.0,
+            rtol: 1e-7,
+            window_s: None,
+        }
+    }
+
+    /// The value of parameter `name` (its default when the file does not set it).
+    pub fn get(&self, name: &str) -> Result<f64, Error> {
+        let p = parameter(name)?;
+        let mut t = self.model.clone();
+        let missing = || Error::InvalidValue {
+            key: format!("{}: {}", self.model_path.display(), p.location),
+            value: "missing".into(),
+            reason: format!("the model has no component for parameter {name}"),
+        };
+        if let Some(key) = p.location.strip_prefix("gait_defaults.") {
+            if let Some(v) = t
+                .get("gait_defaults")
+                .and_then(|g| g.get(key))
+                .and_then(as_f64)
+            {
+                return Ok(v);
+            }
+            let g = self.gait(Pattern::Straight, 1.0, 0.0)?;
+            return Ok(match key {
+                "caudal_frequency_hz" => g.caudal_frequency_hz,
+                "caudal_amplitude_deg" => g.caudal_amplitude_rad.to_degrees(),
+                "flap_amplitude_deg" => g.flap_amplitude_rad.to_degrees(),
+                "swing_amplitude_deg" => g.swing_amplitude_rad.to_degrees(),
+                "outer_amplitude_ratio" => g.outer_amplitude_ratio,
+                "pectoral_phase_deg" => g.pectoral_phase_rad.to_degrees(),
+                _ => g.swing_bias_rad.to_degrees(),
+            });
+        }
+        let (kind, key) = p.location.split_once(' ').ok_or_else(missing)?;
+        let c = component(&mut t, kind).ok_or_else(missing)?;
+        if let Some(k) = key.strip_suffix("[2]") {
+            return c
+                .get(k)
+                .and_then(|v| v.as_array())
+                .and_then(|a| a.get(2))
+                .and_then(as_f64)
+                .ok_or_else(missing);
+        }
+        Ok(c.get(key).and_then(as_f64).unwrap_or(match key {
+            "drag_scale" | "virtual_mass_scale" => 1.0,
+            "head_cross_flow_coefficient" => c
+                .get("body_cross_flow_coefficient")
+                .and_then(as_f64)
+                .unwrap_or(0.0),
+            _ => 0.0,
+        }))
+    }
+
+    /// Sets parameter `name` in the model table.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), Error> {
+        let p = parameter(name)?;
+        let path = self.model_path.display().to_string();
+        let missing = || Error::InvalidValue {
+            key: format!("{path}: {}", p.location),
+            value: "missing".into(),
+            reason: format!("the model has no component for parameter {name}"),
+        };
+        if let Some(key) = p.location.strip_prefix("gait_defaults.") {
+            let g = self
+                .model
+                .entry("gait_defaults")
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let Some(g) = g.as_table_mut() {
+                g.insert(key.to_string(), toml::Value::Float(value));
+            }
+            return Ok(());
+        }
+        let (kind, key) = p.location.split_once(' ').ok_or_else(missing)?;
+        let c = component(&mut self.model, kind).ok_or_else(missing)?;
+        if let Some(k) = key.strip_suffix("[2]") {
+            let arr = c
+                .get_mut(k)
+                .and_then(|v| v.as_array_mut())
+                .ok_or_else(missing)?;
+            if arr.len() < 3 {
+                return Err(missing());
+            }
+            arr[2] = toml::Value::Float(value);
+        } else {
+            c.insert(key.to_string(), toml::Value::Float(value));
+        }
+        Ok(())
+    }
+
+    /// The model as parsed.
+    pub fn spec(&self) -> Result<ModelSpec, Error> {
+        Ok(ModelSpec::from_table(&self.model, &self.model_path)?)
+    }
+
+    /// The gait of a case: the model's gait defaults, then the case's settings.
+    pub fn gait(&self, pattern: Pattern, freq_hz: f64, head_deg: f64) -> Result<GaitParams, Error> {
+        let mut params = match self.model.get("gait_defaults").and_then(|g| g.as_table()) {
+            Some(g) => {
+                let text = toml::to_string(g).map_err(|e| Error::InvalidValue {
+                    key: "gait_defaults".into(),
+                    value: "(table)".into(),
+                    reason: e.to_string(),
+                })?;
+                GaitSpec::from_toml(&text, &self.model_path)?.params
+            }
+            None => GaitParams::default(),
+        };
+        params.pattern = pattern;
+        params.pectoral_frequency_hz = freq_hz;
+        params.head_offset_rad = if pattern.uses_head() {
+            head_deg.to_radians()
+        } else {
+            0.0
+        };
+        Ok(params)
+    }
+
+    /// Simulates one case (planar, Dormand-Prince) and returns its metrics.
+    pub fn metrics(
+        &self,
+        pattern: Pattern,
+        freq_hz: f64,
+        head_deg: f64,
+    ) -> Result<TurningMetrics, Error> {
+        let spec = self.spec()?;
+        let model = spec.build(&self.robot)?;
+        let mut sim = Simulation::new(self.robot.clone(), Box::new(model))
+            .gait(self.gait(pattern, freq_hz, head_deg)?)
+            .dynamics(DynamicsOptions {
+                munk_moment: true,
+                planar: true,
+            })
+            .integrator(IntegratorKind::Dopri5 {
+                rtol: self.rtol,
+                atol: 1e-10,
+            })
+            .duration_s(self.duration_s);
+        if let Some(w) = self.window_s {
+            sim = sim.metrics_window_s(w);
+        }
+        Ok(sim.run()?.metrics)
+    }
+}
+
+/// Reported against simulated numbers of one series.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeriesCheck {
+    /// Series name.
+    pub name: String,
+    /// Pattern label.
+    pub pattern: String,
+    /// Swept setting and values.
+    pub sweep: String,
+    /// The metrics of each case, in the order of the values.
+    pub cases: Vec<(f64, TurningMetrics)>,
+    /// Reported (min, max) yaw rate, rad/s.
+    pub yaw_reported: (f64, f64),
+    /// Simulated (min, max) yaw rate.
+    pub yaw_simulated: (f64, f64),
+    /// Reported (min, max) radius, m.
+    pub radius_reported: (f64, f64),
+    /// Simulated (min, max) radius.
+    pub radius_simulated: (f64, f64),
+    /// The paper's trend: yaw rate rises and radius falls along the series.
+    pub trend_holds: bool,
+}
+
+impl SeriesCheck {
+    /// Relative errors of (yaw min, yaw max, radius min, radius max).
+    #[must_use]
+    pub fn relative_errors(&self) -> [f64; 4] {
+        let rel = |s: f64, r: f64| (s - r) / r;
+        [
+            rel(self.yaw_simulated.0, self.yaw_reported.0),
+            rel(self.yaw_simulated.1, self.yaw_reported.1),
+            rel(self.radius_simulated.0, self.radius_reported.0),
+            rel(self.radius_simulated.1, self.radius_reported.1),
+        ]
+    }
+}
+
+fn pattern_of(s: &str) -> Result<Pattern, Error> {
+    Ok(s.parse::<Pattern>()?)
+}
+
+/// Runs every series of `reference` (cases in parallel) and compares.
+pub fn validate(setup: &Setup, reference: &Reference) -> Result<Vec<SeriesCheck>, Error> {
+    let jobs: Vec<(usize, Pattern, f64, f64, f64)> = reference
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| Ok((i, pattern_of(&s.pattern)?, s)))
+        .collect::<Result<Vec<_>, Error>>()?
+        .into_iter()
+        .flat_map(|(i, p, s)| {
+            s.cases()
+                .into_iter()
+                .zip(s.values.clone())
+                .map(move |((f, h), v)| (i, p, f, h, v))
+        })
+        .collect();
+    let results: Vec<TurningMetrics> = jobs
+        .par_iter()
+        .map(|&(_, p, f, h, _)| setup.metrics(p, f, h))
+        .collect::<Result<_, _>>()?;
+    let mut out = Vec::new();
+    for (i, s) in reference.series.iter().enumerate() {
+        let cases: Vec<(f64, TurningMetrics)> = jobs
+            .iter()
+            .zip(&results)
+            .filter(|(j, _)| j.0 == i)
+            .map(|(j, m)| (j.4, *m))
+            .collect();
+        out.push(check(s, cases));
+    }
+    Ok(out)
+}
+
+fn check(s: &Series, cases: Vec<(f64, TurningMetrics)>) -> SeriesCheck {
+    let yaw: Vec<f64> = cases.iter().map(|(_, m)| m.yaw_rate_rad_s).collect();
+    let rad: Vec<f64> = cases.iter().map(|(_, m)| m.radius_m).collect();
+    let mm = |v: &[f64]| {
+        v.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            })
+    };
+    let rising = yaw.windows(2).all(|w| w[1] > w[0]);
+    let falling = rad.windows(2).all(|w| w[1] < w[0]);
+    SeriesCheck {
+        name: s.name.clone(),
+        pattern: s.pattern.clone(),
+        sweep: s.sweep.clone(),
+        yaw_reported: (s.yaw_rate_rad_s.min, s.yaw_rate_rad_s.max),
+        yaw_simulated: mm(&yaw),
+        radius_reported: (s.radius_m.min, s.radius_m.max),
+        radius_simulated: mm(&rad),
+        trend_holds: rising && falling,
+        cases,
+    }
+}
+
+/// The residuals calibration minimises: relative errors of every reported number (four
+/// per series) and of every measured point's radius and yaw rate.
+pub fn residuals(setup: &Setup, reference: &Reference) -> Result<Vec<f64>, Error> {
+    let mut r = Vec::new();
+    if !reference.series.is_empty() {
+        for c in validate(
+            setup,
+            &Reference {
+                point: Vec::new(),
+                ..reference.clone()
+            },
+        )? {
+            r.extend(c.relative_errors());
+        }
+    }
+    let pts: Vec<TurningMetrics> = reference
+        .point
+        .par_iter()
+        .map(|p| {
+            setup.metrics(
+                pattern_of(&p.pattern)?,
+                p.pectoral_frequency_hz,
+                p.head_offset_deg,
+            )
+        })
+        .collect::<Result<_, Error>>()?;
+    for (p, m) in reference.point.iter().zip(&pts) {
+        if let Some(y) = p.yaw_rate_rad_s {
+            r.push((m.yaw_rate_rad_s - y) / y.abs().max(1e-9));
+        }
+        if let Some(rad) = p.radius_m {
+            r.push((m.radius_m - rad) / rad.abs().max(1e-9));
+        }
+    }
+    Ok(r.into_iter()
+        .map(|v| if v.is_finite() { v } else { 1e3 })
+        .collect())
+}
+
+/// What a calibration found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Calibration {
+    /// The free parameters.
+    pub names: Vec<String>,
+    /// Their starting values.
+    pub initial: Vec<f64>,
+    /// Their fitted values.
+    pub values: Vec<f64>,
+    /// One-sigma standard errors from the Jacobian at the optimum (NaN when not
+    /// identifiable).
+    pub std_errors: Vec<f64>,
+    /// Correlation matrix of the fitted values.
+    pub correlation: Vec<Vec<f64>>,
+    /// Final residuals (relative errors).
+    pub residuals: Vec<f64>,
+    /// RMS of the final residuals.
+    pub rms: f64,
+    /// Levenberg-Marquardt iterations taken.
+    pub iterations: usize,
+    /// Parameters (or combinations) the data cannot determine, in words.
+    pub unidentifiable: Vec<String>,
+}
+
+fn rms(r: &[f64]) -> f64 {
+    (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt()
+}
+
+/// Fits the `free` parameters of `setup` to `reference` by bounded Levenberg-Marquardt.
+/// `progress(iteration, rms)` is called after every iteration.
+pub fn calibrate(
+    setup: &mut Setup,
+    reference: &Reference,
+    free: &[String],
+    max_iterations: usize,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Calibration, Error> {
+    if free.is_empty() {
+        return Err(Error::InvalidValue {
+            key: "--free".into(),
+            value: String::new(),
+            reason: "name at least one parameter".into(),
+        });
+    }
+    let params: Vec<&Parameter> = free
+        .iter()
+        .map(|n| parameter(n))
+        .collect::<Result<_, _>>()?;
+    let initial: Vec<f64> = free
+        .iter()
+        .map(|n| setup.get(n))
+        .collect::<Result<_, _>>()?;
+    let scale: Vec<f64> = initial
+        .iter()
+        .zip(&params)
+        .map(|(v, p)| {
+            if v.abs() > 1e-9 {
+                v.abs()
+            } else {
+                (p.upper - p.lower).abs().max(1e-3) * 0.1
+            }
+        })
+        .collect();
+    let apply = |setup: &mut Setup, x: &[f64]| -> Result<(), Error> {
+        for ((n, p), (xi, s)) in free.iter().zip(&params).zip(x.iter().zip(&scale)) {
+            setup.set(n, (xi * s).clamp(p.lower, p.upper))?;
+        }
+        Ok(())
+    };
+    let clamp = |x: &mut [f64]| {
+        for ((xi, s), p) in x.iter_mut().zip(&scale).zip(&params) {
+            *xi = (*xi * s).clamp(p.lower, p.upper) / s;
+        }
+    };
+    let np = free.len();
+    let mut x: Vec<f64> = initial.iter().zip(&scale).map(|(v, s)| v / s).collect();
+    clamp(&mut x);
+    apply(setup, &x)?;
+    let mut r = residuals(setup, reference)?;
+    let nr = r.len();
+    let mut cost = r.iter().map(|v| v * v).sum::<f64>();
+    let mut lambda = 1e-2;
+    let mut iterations = 0;
+    let jacobian = |setup: &mut Setup, x: &[f64], r: &[f64]| -> Result<Mat<f64>, Error> {
+        let mut j = Mat::<f64>::zeros(nr, np);
+        for k in 0..np {
+            let mut xp = x.to_vec();
+            let h = 1e-3 * x[k].abs().max(1e-2);
+            // Step inward at an upper bound.
+            let up = (xp[k] + h) * scale[k] <= params[k].upper;
+            xp[k] += if up { h } else { -h };
+            apply(setup, &xp)?;
+            let rp = residuals(setup, reference)?;
+            for i in 0..nr {
+                j[(i, k)] = (rp[i] - r[i]) / if up { h } else { -h };
+            }
+        }
+        apply(setup, x)?;
+        Ok(j)
+    };
+    let mut j = jacobian(setup, &x, &r)?;
+    while iterations < max_iterations {
+        iterations += 1;
+        // Normal equations (J^T J + lambda diag(J^T J)) dx = -J^T r.
+        let jtj = j.transpose() * &j;
+        let mut jtr = Mat::<f64>::zeros(np, 1);
+        for k in 0..np {
+            jtr[(k, 0)] = (0..nr).map(|i| j[(i, k)] * r[i]).sum();
+        }
+        let mut improved = false;
+        for _ in 0..8 {
+            let mut a = jtj.clone();
+            for k in 0..np {
+                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
+            }
+            let Ok(lu) = a.as_ref().llt(faer::Side::Lower) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let dx = lu.solve(&jtr);
+            let mut xn: Vec<f64> = (0..np).map(|k| x[k] - dx[(k, 0)]).collect();
+            clamp(&mut xn);
+            apply(setup, &xn)?;
+            let rn = residuals(setup, reference)?;
+            let cn = rn.iter().map(|v| v * v).sum::<f64>();
+            if cn < cost {
+                let small = (cost - cn) < 1e-10 * cost.max(1e-30);
+                x = xn;
+                r = rn;
+                cost = cn;
+                lambda = (lambda / 3.0).max(1e-7);
+                improved = !small;
+                break;
+            }
+            lambda *= 4.0;
+        }
+        apply(setup, &x)?;
+        progress(iterations, rms(&r));
+        if !improved {
+            break;
+        }
+        j = jacobian(setup, &x, &r)?;
+    }
+    // Uncertainty and identifiability from the Jacobian at the optimum (scaled columns).
+    let svd = j.thin_svd().map_err(|e| Error::InvalidValue {
+        key: "jacobian".into(),
+        value: format!("{e:?}"),
+        reason: "SVD failed".into(),
+    })?;
+    let s: Vec<f64> = (0..np).map(|k| svd.S().column_vector()[k]).collect();
+    let smax = s.iter().copied().fold(0.0, f64::max);
+    let mut unidentifiable = Vec::new();
+    let v = svd.V();
+    for k in 0..np {
+        if s[k] <= 1e-4 * smax || s[k] < 1e-9 {
+            let parts: Vec<String> = (0..np)
+                .filter(|&i| v[(i, k)].abs() > 0.3)
+                .map(|i| format!("{:+.2} {}", v[(i, k)], free[i]))
+                .collect();
+            unidentifiable.push(if parts.len() == 1 {
+                format!("{} does not change the fitted numbers (singular value {:.1e} of {:.1e})", free[(0..np).find(|&i| v[(i, k)].abs() > 0.3).unwrap_or(0)], s[k], smax)
+            } else {
+                format!("only one combination of {} is determined (the direction {} is free, singular value {:.1e} of {:.1e})", parts.iter().map(|p| p.split(' ').nth(1).unwrap_or("")).collect::<Vec<_>>().join(" and "), parts.join(" "), s[k], smax)
+            });
+        }
+    }
+    let dof = (nr as f64 - np as f64).max(1.0);
+    let s2 = cost / dof;
+    let mut cov = vec![vec![f64::NAN; np]; np];
+    let jtj = j.transpose() * &j;
+    if unidentifiable.is_empty()
+        && let Ok(lu) = jtj.as_ref().llt(faer::Side::Lower)
+    {
+        let inv = lu.inverse();
+        for a in 0..np {
+            for b in 0..np {
+                cov[a][b] = s2 * inv[(a, b)] * scale[a] * scale[b];
+            }
+        }
+    }
+    let std_errors: Vec<f64> = (0..np).map(|k| cov[k][k].sqrt()).collect();
+    let correlation = (0..np)
+        .map(|a| {
+            (0..np)
+                .map(|b| cov[a][b] / (std_errors[a] * std_errors[b]))
+                .collect()
+        })
+        .collect();
+    let values = free
+        .iter()
+        .map(|n| setup.get(n))
+        .collect::<Result<_, _>>()?;
+    Ok(Calibration {
+        names: free.to_vec(),
+        initial,
+        values,
+        std_errors,
+        correlation,
+        rms: rms(&r),
+        residuals: r,
+        iterations,
+        unidentifiable,
+    })
+}
+
+/// The setup's model file with a `[provenance]` table recording a calibration.
+pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &str) -> String {
+    let mut t = setup.model.clone();
+    let mut prov = toml::Table::new();
+    prov.insert(
+        "fitted".into(),
+        toml::Value::Array(
+            cal.names
+                .iter()
+                .map(|n| toml::Value::String(n.clone()))
+                .collect(),
+        ),
+    );
+    prov.insert(
+        "data".into(),
+        toml::Value::String(data.display().to_string()),
+    );
+    prov.insert("when".into(), toml::Value::String(when.to_string()));
+    prov.insert(
+        "method".into(),
+        toml::Value::String(
+            "Levenberg-Marquardt on relative errors, fixed 40% window, planar, dopri5".into(),
+        ),
+    );
+    prov.insert("rms_relative_error".into(), toml::Value::Float(cal.rms));
+    let mut se = toml::Table::new();
+    for (n, s) in cal.names.iter().zip(&cal.std_errors) {
+        se.insert(
+            n.clone(),
+            toml::Value::Float(if s.is_finite() { *s } else { -1.0 }),
+        );
+    }
+    prov.insert("std_errors".into(), toml::Value::Table(se));
+    t.insert("provenance".into(), toml::Value::Table(prov));
+    toml::to_string(&t).unwrap_or_default()
+}

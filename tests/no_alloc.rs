@@ -1,0 +1,84 @@
+//! The step loop allocates nothing (issue #7): a counting global allocator around the
+//! native integrators stepping the full dolphin (paper model, Pattern IV gait).
+
+#![allow(unsafe_code)] // a global allocator needs it; this test binary only
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use tursiops::dynamics::{
+    BodyDynamics, Dopri5, DynamicsOptions, Integrator, Rk4, SemiImplicitEuler, Simulator, State,
+    integrate,
+};
+use tursiops::hydro::ModelSpec;
+use tursiops::{GaitParams, Pattern, PatternGait, Robot};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards every call to the system allocator unchanged, only counting them.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn native_step_loops_allocate_nothing() {
+    let robot = Robot::dolphin().unwrap();
+    let model = ModelSpec::paper().unwrap().build(&robot).unwrap();
+    let gait = PatternGait::new(
+        &robot,
+        GaitParams {
+            pattern: Pattern::HeadAndFins,
+            head_offset_rad: 0.5,
+            ..GaitParams::default()
+        },
+    )
+    .unwrap();
+    let dynamics = BodyDynamics::from_robot(&robot, DynamicsOptions::default()).unwrap();
+    let mut sim = Simulator::new(&robot, &model, &gait, dynamics);
+    let mut y = State::rest().0;
+    fn run<I: Integrator>(
+        sim: &mut impl tursiops::dynamics::OdeSystem,
+        y: &mut tursiops::dynamics::StateVector,
+        mut i: I,
+    ) -> usize {
+        allocations_during(|| integrate(sim, &mut i, y, 0.0, 1e-3, 5_000, |_, _, _| {}).unwrap())
+    }
+    assert_eq!(run(&mut sim, &mut y, Rk4), 0, "RK4 allocated");
+    assert_eq!(
+        run(&mut sim, &mut y, SemiImplicitEuler),
+        0,
+        "semi-implicit Euler allocated"
+    );
+    let mut dopri = Dopri5::default();
+    let n = allocations_during(|| {
+        dopri
+            .integrate(&mut sim, &mut y, 5.0, 0.01, 500, |_, _, _| {})
+            .unwrap()
+    });
+    assert_eq!(n, 0, "Dormand-Prince allocated");
+}
