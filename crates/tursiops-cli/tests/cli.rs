@@ -441,3 +441,34 @@ fn a_model_file_with_an_unknown_component_is_an_error_naming_it() {
     assert!(err.contains("strip"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn runs_are_bitwise_reproducible_and_outputs_atomic() {
+    let dir = std::env::temp_dir().join(format!("tursiops-repro-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    for p in [&a, &b] {
+        let (code, _, err) = tursiops(&[
+            "simulate",
+            "--pattern",
+            "IV",
+            "--head-deg",
+            "25",
+            "--freq",
+            "1.5",
+            "--duration",
+            "30",
+            "--out",
+            p.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    // No temporary file is left behind.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
