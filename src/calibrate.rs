@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 
 use faer::Mat;
-use faer::linalg::solvers::{DenseSolveCore, Solve};
+use faer::linalg::solvers::Solve;
 use rayon::prelude::*;
 use tursiops_dynamics::{DynamicsOptions, IntegratorKind};
 use tursiops_gait::{GaitParams, GaitSpec, Pattern};
@@ -107,6 +107,12 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "resistive body_cross_flow_coefficient",
         lower: 0.0,
         upper: 20.0,
+    },
+    Parameter {
+        name: "fin_normal_drag_coefficient",
+        location: "resistive fin_normal_drag_coefficient",
+        lower: 0.0,
+        upper: 5.0,
     },
     Parameter {
         name: "head_cross_flow_coefficient",
@@ -549,12 +555,22 @@ pub fn calibrate(
             let mut xp = x.to_vec();
             let h = 1e-3 * x[k].abs().max(1e-2);
             // Step inward at an upper bound.
-            let up = (xp[k] + h) * scale[k] <= params[k].upper;
-            xp[k] += if up { h } else { -h };
+            // Forward difference, or backward at an upper bound or where the forward point
+            // is infeasible (a joint limit, a diverging run).
+            let mut sign = if (xp[k] + h) * scale[k] <= params[k].upper { 1.0 } else { -1.0 };
+            xp[k] += sign * h;
             apply(setup, &xp)?;
-            let rp = residuals(setup, reference)?;
+            let rp = match residuals(setup, reference) {
+                Ok(rp) => rp,
+                Err(_) => {
+                    sign = -sign;
+                    xp[k] = x[k] + sign * h;
+                    apply(setup, &xp)?;
+                    residuals(setup, reference)?
+                }
+            };
             for i in 0..nr {
-                j[(i, k)] = (rp[i] - r[i]) / if up { h } else { -h };
+                j[(i, k)] = (rp[i] - r[i]) / (sign * h);
             }
         }
         apply(setup, x)?;
@@ -583,7 +599,11 @@ pub fn calibrate(
             let mut xn: Vec<f64> = (0..np).map(|k| x[k] - dx[(k, 0)]).collect();
             clamp(&mut xn);
             apply(setup, &xn)?;
-            let rn = residuals(setup, reference)?;
+            // An infeasible trial point (beyond a joint limit, diverging) is a rejected step.
+            let Ok(rn) = residuals(setup, reference) else {
+                lambda *= 4.0;
+                continue;
+            };
             let cn = rn.iter().map(|v| v * v).sum::<f64>();
             if cn < cost {
                 let small = (cost - cn) < 1e-10 * cost.max(1e-30);
@@ -626,17 +646,30 @@ pub fn calibrate(
             });
         }
     }
+    // Covariance s^2 (J^T J)^+ in the scaled coordinates from the SVD, leaving out the
+    // unidentifiable directions; parameters that take part in those get no standard error.
     let dof = (nr as f64 - np as f64).max(1.0);
     let s2 = cost / dof;
-    let mut cov = vec![vec![f64::NAN; np]; np];
-    let jtj = j.transpose() * &j;
-    if unidentifiable.is_empty()
-        && let Ok(lu) = jtj.as_ref().llt(faer::Side::Lower)
-    {
-        let inv = lu.inverse();
+    let mut cov = vec![vec![0.0; np]; np];
+    let mut free_direction = vec![false; np];
+    for k in 0..np {
+        let keep = s[k] > 1e-4 * smax && s[k] >= 1e-9;
         for a in 0..np {
-            for b in 0..np {
-                cov[a][b] = s2 * inv[(a, b)] * scale[a] * scale[b];
+            if !keep && v[(a, k)].abs() > 0.3 {
+                free_direction[a] = true;
+            }
+            if keep {
+                for b in 0..np {
+                    cov[a][b] += v[(a, k)] * v[(b, k)] / (s[k] * s[k]);
+                }
+            }
+        }
+    }
+    for a in 0..np {
+        for b in 0..np {
+            cov[a][b] *= s2 * scale[a] * scale[b];
+            if free_direction[a] || free_direction[b] {
+                cov[a][b] = f64::NAN;
             }
         }
     }

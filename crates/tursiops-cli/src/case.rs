@@ -96,12 +96,19 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     let robot = load_robot(a.robot.as_ref())?;
     let model = load_model_spec(&a.model)?;
     model.build(&robot)?;
+    // Gait parameters: defaults, then the model's calibrated `[gait_defaults]`, then a gait
+    // file, then flags.
+    let mut base = GaitParams::default();
+    if let Some(g) = &model.gait_defaults {
+        let text = toml::to_string(g)?;
+        base = GaitSpec::from_toml(&text, model.path())?.params;
+    }
     let (mut params, joints) = match &a.gait {
         Some(p) => {
-            let spec = GaitSpec::load(p)?;
+            let spec = GaitSpec::load_over(p, base)?;
             (spec.params, spec.joints)
         }
-        None => (GaitParams::default(), JointNames::default()),
+        None => (base, JointNames::default()),
     };
     if let Some(p) = &a.pattern {
         params.pattern = p.parse::<Pattern>()?;

@@ -59,13 +59,19 @@ pub struct GaitSpec {
 }
 
 impl GaitSpec {
-    /// Parses a gait file's text; `path` labels errors.
+    /// Parses a gait file's text; `path` labels errors. Missing keys take the defaults of
+    /// [`GaitParams`].
     pub fn from_toml(text: &str, path: &Path) -> Result<GaitSpec, GaitError> {
+        GaitSpec::from_toml_over(text, path, GaitParams::default())
+    }
+
+    /// Parses a gait file's text over `base`: keys present replace base values.
+    pub fn from_toml_over(text: &str, path: &Path, base: GaitParams) -> Result<GaitSpec, GaitError> {
         let file: GaitFile = toml::from_str(text).map_err(|e| GaitError::File {
             path: path.display().to_string(),
             message: e.to_string().replace('\n', " ").trim().to_string(),
         })?;
-        let mut p = GaitParams::default();
+        let mut p = base;
         if let Some(s) = &file.pattern {
             p.pattern = s.parse()?;
         }
@@ -116,11 +122,16 @@ impl GaitSpec {
 
     /// Reads and parses a gait file.
     pub fn load(path: impl AsRef<Path>) -> Result<GaitSpec, GaitError> {
+        GaitSpec::load_over(path, GaitParams::default())
+    }
+
+    /// Reads and parses a gait file over `base`.
+    pub fn load_over(path: impl AsRef<Path>, base: GaitParams) -> Result<GaitSpec, GaitError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| GaitError::File {
             path: path.display().to_string(),
             message: format!("cannot read: {e}"),
         })?;
-        GaitSpec::from_toml(&text, path)
+        GaitSpec::from_toml_over(&text, path, base)
     }
 }

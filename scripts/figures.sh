@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Regenerates docs/figures/*.svg: the paper's Figs. 5-10 (yaw rate and radius against the
+# swept parameter) for Patterns I, II, III, IV-a and IV-b under the default (calibrated)
+# model, and the trajectory of a Pattern IV turn with its fitted circle.
+# Usage: bash scripts/figures.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -q -p tursiops-cli
+T=target/release/tursiops
+out=docs/figures
+mkdir -p "$out"
+$T plot --pattern I --freq 0.5,1,1.5,2 --svg "$out/pattern-I.svg"
+$T plot --pattern II --freq 0.5,1,1.5,2 --svg "$out/pattern-II.svg"
+$T plot --pattern III --head-deg 10,20,30,40 --svg "$out/pattern-III.svg"
+$T plot --pattern IV --freq 1 --head-deg 10,20,30,40 --svg "$out/pattern-IV-a.svg"
+$T plot --pattern IV --head-deg 30 --freq 0.5,1,1.5,2 --svg "$out/pattern-IV-b.svg"
+tmp=$(mktemp -d)
+$T simulate --pattern IV --head-deg 30 --freq 1 --out "$tmp/iv.csv" > /dev/null
+$T plot --trajectory "$tmp/iv.csv" --svg "$out/trajectory-IV.svg"
+rm -rf "$tmp"
