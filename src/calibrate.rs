@@ -121,6 +121,12 @@ pub const PARAMETERS: &[Parameter] = &[
         upper: 20.0,
     },
     Parameter {
+        name: "munk_relief_fraction",
+        location: "munk-relief fraction",
+        lower: 0.0,
+        upper: 1.0,
+    },
+    Parameter {
         name: "virtual_mass_scale",
         location: "lighthill virtual_mass_scale",
         lower: 0.0,
@@ -169,7 +175,7 @@ pub struct Setup {
     pub model: toml::Table,
     /// Where the model came from (labels errors).
     pub model_path: PathBuf,
-    /// Simulated duration of each case, s (default 120).
+    /// Simulated duration of each case, s (default 300: Pattern II settles slowly).
     pub duration_s: f64,
     /// Dormand-Prince tolerance (default 1e-7).
     pub rtol: f64,
@@ -184,7 +190,7 @@ impl Setup {
             robot,
             model: spec.table().clone(),
             model_path: spec.path().to_path_buf(),
-            duration_s: 120.0,
+            duration_s: 300.0,
             rtol: 1e-7,
             window_s: None,
         }
@@ -557,7 +563,11 @@ pub fn calibrate(
             // Step inward at an upper bound.
             // Forward difference, or backward at an upper bound or where the forward point
             // is infeasible (a joint limit, a diverging run).
-            let mut sign = if (xp[k] + h) * scale[k] <= params[k].upper { 1.0 } else { -1.0 };
+            let mut sign = if (xp[k] + h) * scale[k] <= params[k].upper {
+                1.0
+            } else {
+                -1.0
+            };
             xp[k] += sign * h;
             apply(setup, &xp)?;
             let rp = match residuals(setup, reference) {

@@ -5,14 +5,17 @@
 
 use std::path::Path;
 
+use tursiops::Robot;
 use tursiops::calibrate::{Setup, calibrate};
 use tursiops::gait::Pattern;
 use tursiops::hydro::ModelSpec;
 use tursiops::reference::{Point, Reference};
-use tursiops::Robot;
 
 fn setup() -> Setup {
-    let spec = ModelSpec::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/paper-quasi-steady.toml")).unwrap();
+    let spec = ModelSpec::load(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/paper-quasi-steady.toml"),
+    )
+    .unwrap();
     let mut s = Setup::new(Robot::dolphin().unwrap(), &spec);
     s.duration_s = 50.0;
     s.window_s = Some(20.0);
@@ -25,18 +28,33 @@ fn synthetic(truth: &Setup) -> Reference {
         .iter()
         .map(|&h| {
             let m = truth.metrics(Pattern::HeadOffset, 1.0, h).unwrap();
-            Point { pattern: "III".into(), pectoral_frequency_hz: 1.0, head_offset_deg: h, radius_m: Some(m.radius_m), yaw_rate_rad_s: Some(m.yaw_rate_rad_s) }
+            Point {
+                pattern: "III".into(),
+                pectoral_frequency_hz: 1.0,
+                head_offset_deg: h,
+                radius_m: Some(m.radius_m),
+                yaw_rate_rad_s: Some(m.yaw_rate_rad_s),
+            }
         })
         .collect();
-    Reference { point, ..Reference::default() }
+    Reference {
+        point,
+        ..Reference::default()
+    }
 }
 
 #[test]
 fn calibrate_recovers_known_parameters() {
-    let names = ["moment_damping_yaw".to_string(), "head_cross_flow_coefficient".to_string()];
+    let names = [
+        "moment_damping_yaw".to_string(),
+        "head_cross_flow_coefficient".to_string(),
+    ];
     let mut truth = setup();
     let want: Vec<f64> = names.iter().map(|n| truth.get(n).unwrap()).collect();
-    let want: Vec<f64> = want.iter().map(|v| if *v > 1e-6 { *v } else { 0.4 }).collect();
+    let want: Vec<f64> = want
+        .iter()
+        .map(|v| if *v > 1e-6 { *v } else { 0.4 })
+        .collect();
     for (n, v) in names.iter().zip(&want) {
         truth.set(n, *v).unwrap();
     }
@@ -48,7 +66,12 @@ fn calibrate_recovers_known_parameters() {
     let cal = calibrate(&mut start, &data, &names, 30, &mut |_, _| {}).unwrap();
     for (k, n) in names.iter().enumerate() {
         let rel = (cal.values[k] - want[k]).abs() / want[k];
-        assert!(rel < 0.01, "{n}: fitted {} vs true {} ({rel:.4})", cal.values[k], want[k]);
+        assert!(
+            rel < 0.01,
+            "{n}: fitted {} vs true {} ({rel:.4})",
+            cal.values[k],
+            want[k]
+        );
     }
     assert!(cal.rms < 1e-3, "rms {}", cal.rms);
     assert!(cal.unidentifiable.is_empty(), "{:?}", cal.unidentifiable);
@@ -60,8 +83,17 @@ fn a_parameter_the_data_cannot_see_is_reported() {
     let truth = setup();
     let data = synthetic(&truth);
     let mut start = truth.clone();
-    let names = ["pectoral_phase_deg".to_string(), "head_cross_flow_coefficient".to_string()];
+    let names = [
+        "pectoral_phase_deg".to_string(),
+        "head_cross_flow_coefficient".to_string(),
+    ];
     let cal = calibrate(&mut start, &data, &names, 3, &mut |_, _| {}).unwrap();
-    assert!(cal.unidentifiable.iter().any(|u| u.contains("pectoral_phase_deg")), "{:?}", cal.unidentifiable);
+    assert!(
+        cal.unidentifiable
+            .iter()
+            .any(|u| u.contains("pectoral_phase_deg")),
+        "{:?}",
+        cal.unidentifiable
+    );
     assert!(cal.std_errors[0].is_nan());
 }

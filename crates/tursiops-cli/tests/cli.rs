@@ -192,14 +192,26 @@ fn sweep_is_bitwise_identical_on_one_and_two_threads() {
 
 #[test]
 fn every_pattern_sweep_settles_once_per_value() {
+    // 300 s: Pattern II's transient outlasts the default 120 s (see the README).
     for args in [
-        vec!["sweep", "--pattern", "I", "--freq", "0.5,1,1.5,2", "--json"],
+        vec![
+            "sweep",
+            "--pattern",
+            "I",
+            "--freq",
+            "0.5,1,1.5,2",
+            "--duration",
+            "300",
+            "--json",
+        ],
         vec![
             "sweep",
             "--pattern",
             "II",
             "--freq",
             "0.5,1,1.5,2",
+            "--duration",
+            "300",
             "--json",
         ],
         vec![
@@ -208,6 +220,8 @@ fn every_pattern_sweep_settles_once_per_value() {
             "III",
             "--head-deg",
             "10,20,30,40",
+            "--duration",
+            "300",
             "--json",
         ],
         vec![
@@ -218,6 +232,8 @@ fn every_pattern_sweep_settles_once_per_value() {
             "30",
             "--freq",
             "0.5,1,1.5,2",
+            "--duration",
+            "300",
             "--json",
         ],
     ] {

@@ -114,13 +114,13 @@ pub struct GaitParams {
     pub direction: Direction,
     /// Caudal beat frequency, Hz. Default 1.0 (calibrated).
     pub caudal_frequency_hz: f64,
-    /// Caudal beat amplitude, rad. Default 0.2094 (12 deg, calibrated).
+    /// Caudal beat amplitude, rad. Default 10.873 deg (calibrated, `models/paper-quasi-steady.toml`).
     pub caudal_amplitude_rad: f64,
     /// Pectoral fin frequency, Hz (the paper's swept parameter). Default 1.0.
     pub pectoral_frequency_hz: f64,
-    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 0.5 (calibrated).
+    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 52.196 deg (calibrated).
     pub flap_amplitude_rad: f64,
-    /// Swing amplitude of the inner fin (Pattern II), rad. Default 0.5 (calibrated).
+    /// Swing amplitude of the inner fin (Pattern II), rad. Default 12.536 deg (calibrated).
     pub swing_amplitude_rad: f64,
     /// Outer-fin amplitude as a fraction of the inner fin's. 0 moves the inner fin alone
     /// (the paper's "swing of the unilateral pectoral fin"); 1 is symmetric, which gives
@@ -146,10 +146,10 @@ impl Default for GaitParams {
             pattern: Pattern::Straight,
             direction: Direction::Left,
             caudal_frequency_hz: 1.0,
-            caudal_amplitude_rad: 0.2094,
+            caudal_amplitude_rad: 10.87343543164728f64.to_radians(),
             pectoral_frequency_hz: 1.0,
-            flap_amplitude_rad: 0.5,
-            swing_amplitude_rad: 0.5,
+            flap_amplitude_rad: 52.196446087956026f64.to_radians(),
+            swing_amplitude_rad: 12.53605522051326f64.to_radians(),
             outer_amplitude_ratio: 0.0,
             pectoral_phase_rad: PI,
             caudal_bias_rad: 0.0,

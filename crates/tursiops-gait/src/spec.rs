@@ -66,7 +66,11 @@ impl GaitSpec {
     }
 
     /// Parses a gait file's text over `base`: keys present replace base values.
-    pub fn from_toml_over(text: &str, path: &Path, base: GaitParams) -> Result<GaitSpec, GaitError> {
+    pub fn from_toml_over(
+        text: &str,
+        path: &Path,
+        base: GaitParams,
+    ) -> Result<GaitSpec, GaitError> {
         let file: GaitFile = toml::from_str(text).map_err(|e| GaitError::File {
             path: path.display().to_string(),
             message: e.to_string().replace('\n', " ").trim().to_string(),

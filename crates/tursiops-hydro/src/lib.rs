@@ -24,6 +24,7 @@ mod error;
 mod hydrostatics;
 mod lighthill;
 mod model;
+mod munk;
 mod quasi_steady;
 mod resistive;
 mod spec;
@@ -32,6 +33,7 @@ pub use error::HydroError;
 pub use hydrostatics::Hydrostatics;
 pub use lighthill::{Lighthill, trailing_edge_force};
 pub use model::{BodyState, Composite, ForceInput, ForceModel, Wrench};
+pub use munk::MunkRelief;
 pub use quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime, drag_coefficient,
     wagner_factor,

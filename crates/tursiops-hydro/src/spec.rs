@@ -65,6 +65,16 @@ pub enum ComponentSpec {
     Resistive(ResistiveSpec),
     /// Lighthill's large-amplitude elongated-body theory at the caudal trailing edge.
     Lighthill(LighthillSpec),
+    /// Viscous relief of a fraction of the Munk moment.
+    MunkRelief(MunkReliefSpec),
+}
+
+/// Keys of a `type = "munk-relief"` component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MunkReliefSpec {
+    /// Fraction of the Munk moment cancelled, in [0, 1].
+    pub fraction: f64,
 }
 
 /// Keys of a `type = "resistive"` component.
@@ -335,6 +345,18 @@ impl ModelSpec {
                     }
                     parts.push(Box::new(Lighthill {
                         virtual_mass_scale: l.virtual_mass_scale,
+                    }));
+                }
+                ComponentSpec::MunkRelief(m) => {
+                    if !(m.fraction.is_finite() && (0.0..=1.0).contains(&m.fraction)) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].fraction"),
+                            m.fraction,
+                            "must be between 0 and 1",
+                        ));
+                    }
+                    parts.push(Box::new(crate::munk::MunkRelief {
+                        fraction: m.fraction,
                     }));
                 }
                 ComponentSpec::Hydrostatics(_) => {

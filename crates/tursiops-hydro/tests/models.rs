@@ -286,3 +286,103 @@ proptest! {
         });
     }
 }
+
+/// The left pectoral fin swung (feathered) by 0.2 rad about its span, body at u = 0.3 m/s,
+/// stroke long ago (Wagner factor 1): the fin normal is (sin 0.2, 0, cos 0.2), its
+/// centroid moves with the body, so V = (0.3, 0, 0) and sin(alpha) = sin 0.2.
+#[test]
+fn pectoral_lift_and_drag_match_eqs_18_to_25_by_hand() {
+    let robot = Robot::dolphin().unwrap();
+    let mut m = vec![JointMotion::default(); robot.joints().len()];
+    m[robot.joint_id("pectoral_left_swing").unwrap().0].angle_rad = 0.2;
+    let mut kin = Kinematics::new(&robot);
+    kin.update(&robot, &m);
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(0.3, 0.0, 0.0),
+        ..BodyState::default()
+    };
+    let input = ForceInput {
+        robot: &robot,
+        kinematics: &kin,
+        body: &body,
+        time_s: 0.0,
+    };
+    let qs = QuasiSteady::default();
+    // Lift: 1/2 rho S V^2 2 pi sin(0.2) AR/(AR+2), AR = 2, perpendicular to V in the x-z
+    // plane; the fin moves along +x with its normal tilted forward, so lift points down.
+    let lift = 0.5 * 1000.0 * 0.020 * 0.09 * TAU * 0.2f64.sin() * 2.0 / 4.0;
+    let w = component(&qs, &input, "pectoral_left_lift");
+    assert!(
+        (w.force - Vec3::new(0.0, 0.0, -lift)).norm() < 1e-12,
+        "{:?} vs {lift}",
+        w.force
+    );
+    // Drag: C_D = 15.4 (2 r_y V / nu)^-0.4 with 2 r_y = 0.2 m.
+    let cd = 15.4 * (0.2 * 0.3 / 1e-6f64).powf(-0.4);
+    let drag = 0.5 * 1000.0 * cd * 0.09 * 0.020;
+    let w = component(&qs, &input, "pectoral_left_drag");
+    assert!(
+        (w.force - Vec3::new(-drag, 0.0, 0.0)).norm() < 1e-12,
+        "{:?} vs {drag}",
+        w.force
+    );
+    // The centroid (0.12 + 0.05 sin 0.2 ... ) sits at y = +0.24: drag on the left fin yaws left.
+    assert!(w.torque.z > 0.0);
+}
+
+/// Eq. 33 at omega = (0.1, -0.2, 0.3) rad/s with K_D = (0.05, 0.5, 0.5): M = -K_D omega |omega|.
+#[test]
+fn moment_damping_matches_eq33_by_hand() {
+    let robot = Robot::dolphin().unwrap();
+    let kin = Kinematics::new(&robot);
+    let body = BodyState {
+        angular_velocity_rad_s: Vec3::new(0.1, -0.2, 0.3),
+        ..BodyState::default()
+    };
+    let input = ForceInput {
+        robot: &robot,
+        kinematics: &kin,
+        body: &body,
+        time_s: 0.0,
+    };
+    let w = component(&QuasiSteady::default(), &input, "moment_damping");
+    assert!(
+        (w.torque - Vec3::new(-0.05 * 0.01, 0.5 * 0.04, -0.5 * 0.09)).norm() < 1e-15,
+        "{:?}",
+        w.torque
+    );
+}
+
+/// Eqs. 34-39 rolled by 0.3 rad: weight and buoyancy cancel (neutral), and buoyancy at
+/// r_B = (0, 0, 0.005) m gives the restoring roll moment -rho g V_B 0.005 sin(0.3).
+#[test]
+fn hydrostatics_match_eqs_34_to_39_by_hand() {
+    let robot = Robot::dolphin().unwrap();
+    let kin = Kinematics::new(&robot);
+    let body = BodyState {
+        attitude: UnitQuaternion::from_euler_angles(0.3, 0.0, 0.0),
+        ..BodyState::default()
+    };
+    let input = ForceInput {
+        robot: &robot,
+        kinematics: &kin,
+        body: &body,
+        time_s: 0.0,
+    };
+    let w = tursiops_hydro::Hydrostatics { mass_kg: 15.020 }.wrench(&input);
+    let b = 1000.0 * 9.81 * 0.01502;
+    assert!(w.force.norm() < 1e-9, "{:?}", w.force);
+    assert!(
+        (w.torque.x + b * 0.005 * 0.3f64.sin()).abs() < 1e-12,
+        "{:?}",
+        w.torque
+    );
+}
+
+/// Lighthill's trailing-edge reaction by hand: m = 241 kg/m, V = (0.3, 0, 0.1), level
+/// fluke (t = x, n = z): u = 0.3, w = 0.1, F = (1/2 m w^2, 0, -m w u) = (1.205, 0, -7.23).
+#[test]
+fn lighthill_trailing_edge_force_by_hand() {
+    let f = trailing_edge_force(241.0, &Vec3::new(0.3, 0.0, 0.1), &Vec3::x(), &Vec3::z());
+    assert!((f - Vec3::new(1.205, 0.0, -7.23)).norm() < 1e-12, "{f:?}");
+}
