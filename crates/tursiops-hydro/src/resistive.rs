@@ -36,6 +36,9 @@ pub struct Resistive {
     /// Cross-flow drag coefficient of the head (its side area meets the flow when it is
     /// yawed: the yawed head's larger frontal area).
     pub head_cross_flow: f64,
+    /// Strip geometry `(x, h dx, b dx, P dx)` precomputed by [`Resistive::prepare`] for
+    /// one robot; computed on the fly when empty.
+    pub strip_geometry: Vec<[f64; 4]>,
 }
 
 impl Default for Resistive {
@@ -49,7 +52,38 @@ impl Default for Resistive {
             include_caudal: true,
             include_head: true,
             head_cross_flow: 1.2,
+            strip_geometry: Vec::new(),
         }
+    }
+}
+
+/// The body strips of `body`: `(x, h dx, b dx, P dx)` with the perimeters scaled so that
+/// they add up to the wetted area.
+fn strips(body: &tursiops_robot::BodyData, n: usize) -> Vec<[f64; 4]> {
+    let n = n.max(1);
+    let dx = body.length_m / n as f64;
+    // Perimeter of an ellipse (Ramanujan's first approximation).
+    let perimeter = |w: f64, h: f64| {
+        let (a, c) = (w / 2.0, h / 2.0);
+        std::f64::consts::PI * (3.0 * (a + c) - ((3.0 * a + c) * (a + 3.0 * c)).sqrt())
+    };
+    let raw: Vec<[f64; 4]> = (0..n)
+        .map(|k| {
+            let x = -body.length_m / 2.0 + (k as f64 + 0.5) * dx;
+            let r = (1.0 - (2.0 * x / body.length_m).powi(2)).max(0.0).sqrt();
+            let (w, h) = (body.width_m * r, body.height_m * r);
+            [x, h * dx, w * dx, perimeter(w, h) * dx]
+        })
+        .collect();
+    let total: f64 = raw.iter().map(|s| s[3]).sum();
+    let scale = if total > 0.0 { body.wetted_area_m2 / total } else { 0.0 };
+    raw.into_iter().map(|[x, h, w, p]| [x, h, w, p * scale]).collect()
+}
+
+impl Resistive {
+    /// Precomputes the body strips for `robot`, so that evaluation does no geometry.
+    pub fn prepare(&mut self, robot: &tursiops_robot::Robot) {
+        self.strip_geometry = strips(&robot.body, self.strips);
     }
 }
 
@@ -97,40 +131,25 @@ impl Resistive {
                 + quad(self.body_axial, head.area_m2, rho, va);
             sink("head_resistive", Wrench::at_point(f, k.position_m));
         }
-        let b = &robot.body;
-        let n = self.strips.max(1);
-        let dx = b.length_m / n as f64;
-        // Perimeter of an ellipse (Ramanujan's first approximation), scaled to the wetted area.
-        let outline = |x: f64| {
-            let r = (1.0 - (2.0 * x / b.length_m).powi(2)).max(0.0).sqrt();
-            (b.width_m * r, b.height_m * r)
-        };
-        let perimeter = |w: f64, h: f64| {
-            let (a, c) = (w / 2.0, h / 2.0);
-            std::f64::consts::PI * (3.0 * (a + c) - ((3.0 * a + c) * (a + 3.0 * c)).sqrt())
-        };
-        let mut total_p = 0.0;
-        for k in 0..n {
-            let x = -b.length_m / 2.0 + (k as f64 + 0.5) * dx;
-            let (w, h) = outline(x);
-            total_p += perimeter(w, h) * dx;
+        if self.body_cross_flow == 0.0 && self.body_axial == 0.0 {
+            return;
         }
-        let scale = if total_p > 0.0 {
-            b.wetted_area_m2 / total_p
+        let computed;
+        let geometry: &[[f64; 4]] = if self.strip_geometry.is_empty() {
+            computed = strips(&robot.body, self.strips);
+            &computed
         } else {
-            0.0
+            &self.strip_geometry
         };
         let mut w_body = Wrench::zero();
-        for k in 0..n {
-            let x = -b.length_m / 2.0 + (k as f64 + 0.5) * dx;
-            let (w, h) = outline(x);
+        for &[x, h_dx, b_dx, p_dx] in geometry {
             let r = Vec3::new(x, 0.0, 0.0);
             let v = body.point_velocity(&r, &Vec3::zeros());
-            let perp = Vec3::new(0.0, v.y, v.z).norm();
+            let perp = v.y.hypot(v.z);
             let f = Vec3::new(
-                -0.5 * rho * self.body_axial * perimeter(w, h) * scale * dx * v.x.abs() * v.x,
-                -0.5 * rho * self.body_cross_flow * h * dx * perp * v.y,
-                -0.5 * rho * self.body_cross_flow * w * dx * perp * v.z,
+                -0.5 * rho * self.body_axial * p_dx * v.x.abs() * v.x,
+                -0.5 * rho * self.body_cross_flow * h_dx * perp * v.y,
+                -0.5 * rho * self.body_cross_flow * b_dx * perp * v.z,
             );
             w_body += Wrench::at_point(f, r);
         }

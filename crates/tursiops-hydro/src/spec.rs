@@ -259,11 +259,15 @@ impl ModelSpec {
     /// Validates every coefficient and builds the summed model for `robot` (the
     /// hydrostatic weight uses its composite mass).
     pub fn build(&self, robot: &tursiops_robot::Robot) -> Result<Composite, HydroError> {
-        self.build_for_mass(robot.rigid_body().mass_kg)
+        self.build_parts(robot.rigid_body().mass_kg, Some(robot))
     }
 
     /// Validates every coefficient and builds the summed model for a robot of `mass_kg`.
     pub fn build_for_mass(&self, mass_kg: f64) -> Result<Composite, HydroError> {
+        self.build_parts(mass_kg, None)
+    }
+
+    fn build_parts(&self, mass_kg: f64, robot: Option<&tursiops_robot::Robot>) -> Result<Composite, HydroError> {
         let mut parts: Vec<Box<dyn ForceModel>> = Vec::with_capacity(self.components.len());
         for (i, c) in self.components.iter().enumerate() {
             match c {
@@ -322,7 +326,7 @@ impl ModelSpec {
                             "must be between 1 and 10000",
                         ));
                     }
-                    parts.push(Box::new(Resistive {
+                    let mut resistive = Resistive {
                         fin_normal: r.fin_normal_drag_coefficient,
                         fin_tangential: r.fin_tangential_drag_coefficient,
                         body_cross_flow: r.body_cross_flow_coefficient,
@@ -333,7 +337,12 @@ impl ModelSpec {
                         head_cross_flow: r
                             .head_cross_flow_coefficient
                             .unwrap_or(r.body_cross_flow_coefficient),
-                    }));
+                        strip_geometry: Vec::new(),
+                    };
+                    if let Some(robot) = robot {
+                        resistive.prepare(robot);
+                    }
+                    parts.push(Box::new(resistive));
                 }
                 ComponentSpec::Lighthill(l) => {
                     if !(l.virtual_mass_scale.is_finite() && l.virtual_mass_scale >= 0.0) {

@@ -6,7 +6,7 @@
 //! and a point `x` of the link moves at `v_c + omega_c x (x - o_c)` relative to the body
 //! (the `v_0^i` of eq. 1, eq. 4 in the paper's special case).
 
-use nalgebra::{Matrix3, UnitQuaternion};
+use nalgebra::Matrix3;
 
 use crate::Vec3;
 use crate::robot::Robot;
@@ -113,10 +113,43 @@ impl Default for LinkFrame {
     }
 }
 
+/// A joint's constant data, precomputed once so that the update does only what the angle
+/// changes.
+#[derive(Clone, Copy, Debug)]
+struct JointData {
+    child: usize,
+    parent: usize,
+    joint: usize,
+    origin_rot: Matrix3<f64>,
+    origin_t: Vec3,
+    axis: Vec3,
+    movable: bool,
+}
+
+/// Rodrigues' rotation matrix about the unit `axis` by `angle`.
+#[inline]
+fn rotation(axis: &Vec3, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let t = 1.0 - c;
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    Matrix3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
 /// Reusable buffers holding the body-frame kinematics of a robot at one instant; update
 /// with [`Kinematics::update`] inside a step loop without allocating.
 #[derive(Clone, Debug)]
 pub struct Kinematics {
+    joints: Vec<JointData>,
     frames: Vec<LinkFrame>,
     /// One entry per [`Robot::surfaces`] entry, in the same order.
     pub surfaces: Vec<ElementKinematics>,
@@ -128,7 +161,27 @@ impl Kinematics {
     /// Buffers sized for `robot`, in the rest pose.
     #[must_use]
     pub fn new(robot: &Robot) -> Kinematics {
+        let joints = robot
+            .links()
+            .iter()
+            .enumerate()
+            .skip(1)
+            .filter_map(|(i, link)| {
+                let jid = link.parent_joint?;
+                let j = &robot.joints()[jid.0];
+                Some(JointData {
+                    child: i,
+                    parent: j.parent.0,
+                    joint: jid.0,
+                    origin_rot: *j.origin.rotation.to_rotation_matrix().matrix(),
+                    origin_t: j.origin.translation.vector,
+                    axis: j.axis.into_inner(),
+                    movable: j.is_movable(),
+                })
+            })
+            .collect();
         let mut k = Kinematics {
+            joints,
             frames: vec![LinkFrame::default(); robot.links().len()],
             surfaces: vec![ElementKinematics::default(); robot.surfaces.len()],
             head: robot.head.as_ref().map(|_| ElementKinematics::default()),
@@ -141,38 +194,17 @@ impl Kinematics {
     /// Recomputes every element's kinematics for the given joint motions (indexed by
     /// `JointId`; a shorter slice holds the remaining joints at rest).
     pub fn update(&mut self, robot: &Robot, motions: &[JointMotion]) {
-        let joints = robot.joints();
-        for (i, link) in robot.links().iter().enumerate().skip(1) {
-            let Some(jid) = link.parent_joint else {
-                continue;
-            };
-            let joint = &joints[jid.0];
-            let m = motions.get(jid.0).copied().unwrap_or_default();
-            let p = self.frames[joint.parent.0];
-            let jrot = joint.origin.rotation.to_rotation_matrix();
-            let r_joint = p.rot * jrot.matrix();
-            let axis = r_joint * joint.axis.into_inner();
-            let q = UnitQuaternion::from_axis_angle(&joint.axis, m.angle_rad);
-            let rot = r_joint * q.to_rotation_matrix().matrix();
-            let origin = p.origin + p.rot * joint.origin.translation.vector;
-            let (omega, rate) = if joint.is_movable() {
-                (p.omega + axis * m.rate_rad_s, m.rate_rad_s)
-            } else {
-                (p.omega, 0.0)
-            };
+        for jd in &self.joints {
+            let m = motions.get(jd.joint).copied().unwrap_or_default();
+            let p = self.frames[jd.parent];
+            let r_joint = p.rot * jd.origin_rot;
+            let axis = r_joint * jd.axis;
+            let rot = r_joint * rotation(&jd.axis, m.angle_rad);
+            let origin = p.origin + p.rot * jd.origin_t;
+            let (omega, rate) = if jd.movable { (p.omega + axis * m.rate_rad_s, m.rate_rad_s) } else { (p.omega, 0.0) };
             let vel = p.vel + p.omega.cross(&(origin - p.origin));
-            let own_stroke = if rate != 0.0 {
-                m.stroke_time_s
-            } else {
-                f64::INFINITY
-            };
-            self.frames[i] = LinkFrame {
-                rot,
-                origin,
-                omega,
-                vel,
-                stroke: own_stroke.min(p.stroke),
-            };
+            let own_stroke = if rate != 0.0 { m.stroke_time_s } else { f64::INFINITY };
+            self.frames[jd.child] = LinkFrame { rot, origin, omega, vel, stroke: own_stroke.min(p.stroke) };
         }
         for (out, s) in self.surfaces.iter_mut().zip(&robot.surfaces) {
             let f = &self.frames[s.link.0];

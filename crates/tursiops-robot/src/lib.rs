@@ -23,7 +23,7 @@ pub use error::RobotError;
 pub use geometry::GeometrySummary;
 pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics};
 pub use robot::{
-    AddedMass, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot, Side,
+    AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot, Side,
     Surface, SurfaceRole,
 };
 
