@@ -76,8 +76,14 @@ fn strips(body: &tursiops_robot::BodyData, n: usize) -> Vec<[f64; 4]> {
         })
         .collect();
     let total: f64 = raw.iter().map(|s| s[3]).sum();
-    let scale = if total > 0.0 { body.wetted_area_m2 / total } else { 0.0 };
-    raw.into_iter().map(|[x, h, w, p]| [x, h, w, p * scale]).collect()
+    let scale = if total > 0.0 {
+        body.wetted_area_m2 / total
+    } else {
+        0.0
+    };
+    raw.into_iter()
+        .map(|[x, h, w, p]| [x, h, w, p * scale])
+        .collect()
 }
 
 impl Resistive {

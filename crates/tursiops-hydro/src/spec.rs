@@ -267,7 +267,11 @@ impl ModelSpec {
         self.build_parts(mass_kg, None)
     }
 
-    fn build_parts(&self, mass_kg: f64, robot: Option<&tursiops_robot::Robot>) -> Result<Composite, HydroError> {
+    fn build_parts(
+        &self,
+        mass_kg: f64,
+        robot: Option<&tursiops_robot::Robot>,
+    ) -> Result<Composite, HydroError> {
         let mut parts: Vec<Box<dyn ForceModel>> = Vec::with_capacity(self.components.len());
         for (i, c) in self.components.iter().enumerate() {
             match c {

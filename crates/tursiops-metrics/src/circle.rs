@@ -38,12 +38,21 @@ pub fn fit_circle(x: &[f64], y: &[f64]) -> Option<Circle> {
         return None;
     }
     let z0 = 2.0 * zm.sqrt();
-    let a = Mat::<f64>::from_fn(n, 3, |i, j| match j {
-        0 => (z[i] - zm) / z0,
-        1 => x[i] - mx,
-        _ => y[i] - my,
-    });
-    let svd = a.thin_svd().ok()?;
+    // The right singular vectors of the n x 3 matrix A = [z', x, y] are the eigenvectors
+    // of the 3 x 3 scatter matrix A^T A, accumulated here in one pass; its SVD (faer) gives
+    // them sorted. (Working on the 3 x 3 matrix keeps faer off its wide SIMD kernels,
+    // whose AVX state slowed every later scalar computation in the process fourfold.)
+    let mut m = [[0.0f64; 3]; 3];
+    for i in 0..n {
+        let row = [(z[i] - zm) / z0, x[i] - mx, y[i] - my];
+        for a in 0..3 {
+            for b in 0..3 {
+                m[a][b] += row[a] * row[b];
+            }
+        }
+    }
+    let scatter = Mat::<f64>::from_fn(3, 3, |a, b| m[a][b]);
+    let svd = scatter.svd().ok()?;
     let v = svd.V();
     let (a1, a2, a3) = (v[(0, 2)] / z0, v[(1, 2)], v[(2, 2)]);
     let a4 = -zm * a1;

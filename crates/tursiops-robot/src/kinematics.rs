@@ -149,8 +149,10 @@ fn rotation(axis: &Vec3, angle: f64) -> Matrix3<f64> {
 /// with [`Kinematics::update`] inside a step loop without allocating.
 #[derive(Clone, Debug)]
 pub struct Kinematics {
-    joints: Vec<JointData>,
-    frames: Vec<LinkFrame>,
+    /// Per link (root first): the joint data of its parent joint and its frame, side by
+    /// side in one allocation (separate arrays can land 4 KiB apart and alias in the L1
+    /// cache, which slowed the update several times over).
+    slots: Vec<(Option<JointData>, LinkFrame)>,
     /// One entry per [`Robot::surfaces`] entry, in the same order.
     pub surfaces: Vec<ElementKinematics>,
     /// The head, if the robot has one.
@@ -161,15 +163,16 @@ impl Kinematics {
     /// Buffers sized for `robot`, in the rest pose.
     #[must_use]
     pub fn new(robot: &Robot) -> Kinematics {
-        let joints = robot
+        let slots = robot
             .links()
             .iter()
             .enumerate()
-            .skip(1)
-            .filter_map(|(i, link)| {
-                let jid = link.parent_joint?;
+            .map(|(i, link)| {
+                let Some(jid) = link.parent_joint else {
+                    return (None, LinkFrame::default());
+                };
                 let j = &robot.joints()[jid.0];
-                Some(JointData {
+                let jd = JointData {
                     child: i,
                     parent: j.parent.0,
                     joint: jid.0,
@@ -177,12 +180,12 @@ impl Kinematics {
                     origin_t: j.origin.translation.vector,
                     axis: j.axis.into_inner(),
                     movable: j.is_movable(),
-                })
+                };
+                (Some(jd), LinkFrame::default())
             })
             .collect();
         let mut k = Kinematics {
-            joints,
-            frames: vec![LinkFrame::default(); robot.links().len()],
+            slots,
             surfaces: vec![ElementKinematics::default(); robot.surfaces.len()],
             head: robot.head.as_ref().map(|_| ElementKinematics::default()),
         };
@@ -194,20 +197,35 @@ impl Kinematics {
     /// Recomputes every element's kinematics for the given joint motions (indexed by
     /// `JointId`; a shorter slice holds the remaining joints at rest).
     pub fn update(&mut self, robot: &Robot, motions: &[JointMotion]) {
-        for jd in &self.joints {
+        for i in 1..self.slots.len() {
+            let Some(jd) = self.slots[i].0 else { continue };
             let m = motions.get(jd.joint).copied().unwrap_or_default();
-            let p = self.frames[jd.parent];
+            let p = self.slots[jd.parent].1;
             let r_joint = p.rot * jd.origin_rot;
             let axis = r_joint * jd.axis;
             let rot = r_joint * rotation(&jd.axis, m.angle_rad);
             let origin = p.origin + p.rot * jd.origin_t;
-            let (omega, rate) = if jd.movable { (p.omega + axis * m.rate_rad_s, m.rate_rad_s) } else { (p.omega, 0.0) };
+            let (omega, rate) = if jd.movable {
+                (p.omega + axis * m.rate_rad_s, m.rate_rad_s)
+            } else {
+                (p.omega, 0.0)
+            };
             let vel = p.vel + p.omega.cross(&(origin - p.origin));
-            let own_stroke = if rate != 0.0 { m.stroke_time_s } else { f64::INFINITY };
-            self.frames[jd.child] = LinkFrame { rot, origin, omega, vel, stroke: own_stroke.min(p.stroke) };
+            let own_stroke = if rate != 0.0 {
+                m.stroke_time_s
+            } else {
+                f64::INFINITY
+            };
+            self.slots[jd.child].1 = LinkFrame {
+                rot,
+                origin,
+                omega,
+                vel,
+                stroke: own_stroke.min(p.stroke),
+            };
         }
         for (out, s) in self.surfaces.iter_mut().zip(&robot.surfaces) {
-            let f = &self.frames[s.link.0];
+            let f = &self.slots[s.link.0].1;
             let pos = f.origin + f.rot * s.centroid_m;
             *out = ElementKinematics {
                 position_m: pos,
@@ -219,7 +237,7 @@ impl Kinematics {
             };
         }
         if let (Some(out), Some(h)) = (self.head.as_mut(), robot.head.as_ref()) {
-            let f = &self.frames[h.link.0];
+            let f = &self.slots[h.link.0].1;
             let pos = f.origin + f.rot * h.centroid_m;
             *out = ElementKinematics {
                 position_m: pos,

@@ -23,8 +23,8 @@ pub use error::RobotError;
 pub use geometry::GeometrySummary;
 pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics};
 pub use robot::{
-    AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot, Side,
-    Surface, SurfaceRole,
+    AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot,
+    Side, Surface, SurfaceRole,
 };
 
 /// Three-vector of `f64` (nalgebra), the type of every position, velocity and force here.
