@@ -9,11 +9,11 @@ cargo build --release -q -p tursiops-cli
 T=target/release/tursiops
 out=docs/figures
 mkdir -p "$out"
-$T plot --pattern I --freq 0.5,1,1.5,2 --svg "$out/pattern-I.svg"
-$T plot --pattern II --freq 0.5,1,1.5,2 --svg "$out/pattern-II.svg"
-$T plot --pattern III --head-deg 10,20,30,40 --svg "$out/pattern-III.svg"
-$T plot --pattern IV --freq 1 --head-deg 10,20,30,40 --svg "$out/pattern-IV-a.svg"
-$T plot --pattern IV --head-deg 30 --freq 0.5,1,1.5,2 --svg "$out/pattern-IV-b.svg"
+$T plot --pattern I --freq 0.5,1,1.5,2 --duration 300 --svg "$out/pattern-I.svg"
+$T plot --pattern II --freq 0.5,1,1.5,2 --duration 300 --svg "$out/pattern-II.svg"
+$T plot --pattern III --head-deg 10,20,30,40 --duration 300 --svg "$out/pattern-III.svg"
+$T plot --pattern IV --freq 1 --head-deg 10,20,30,40 --duration 300 --svg "$out/pattern-IV-a.svg"
+$T plot --pattern IV --head-deg 30 --freq 0.5,1,1.5,2 --duration 300 --svg "$out/pattern-IV-b.svg"
 tmp=$(mktemp -d)
 $T simulate --pattern IV --head-deg 30 --freq 1 --out "$tmp/iv.csv" > /dev/null
 $T plot --trajectory "$tmp/iv.csv" --svg "$out/trajectory-IV.svg"
