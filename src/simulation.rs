@@ -98,7 +98,7 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// The embedded dolphin under the embedded paper model, straight gait, 120 s at 1 ms
+    /// The embedded dolphin under the embedded paper model, straight gait, 300 s at 1 ms
     /// with RK4, in the paper's planar mode (eq. 50: surge, sway, yaw) with the Munk
     /// moment. Use [`dynamics`](Simulation::dynamics) for the full 6-DOF motion.
     pub fn dolphin() -> Result<Simulation, Error> {
@@ -121,7 +121,7 @@ impl Simulation {
             gait: GaitParams::default(),
             joint_names: JointNames::default(),
             custom_gait: None,
-            duration_s: 120.0,
+            duration_s: 300.0,
             dt_s: 1e-3,
             integrator: IntegratorKind::Rk4,
             dynamics: DynamicsOptions::default(),
@@ -161,7 +161,7 @@ impl Simulation {
         self
     }
 
-    /// Simulated duration, s (default 120).
+    /// Simulated duration, s (default 300: long enough for the slowest pattern, II, to settle).
     #[must_use]
     pub fn duration_s(mut self, d: f64) -> Simulation {
         self.duration_s = d;

@@ -289,7 +289,7 @@ pub struct GaitArgs {
     #[arg(
         long = "duration",
         value_name = "S",
-        default_value_t = 120.0,
+        default_value_t = 300.0,
         allow_negative_numbers = true
     )]
     pub duration_s: f64,

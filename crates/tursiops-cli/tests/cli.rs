@@ -192,7 +192,7 @@ fn sweep_is_bitwise_identical_on_one_and_two_threads() {
 
 #[test]
 fn every_pattern_sweep_settles_once_per_value() {
-    // 300 s: Pattern II's transient outlasts the default 120 s (see the README).
+    // 300 s, the default, written out: Pattern II settles only after 120-140 s.
     for args in [
         vec![
             "sweep",
