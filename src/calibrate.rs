@@ -153,7 +153,16 @@ pub fn parameter(name: &str) -> Result<&'static Parameter, Error> {
         })
 }
 
-fn component<'t>(table: &'t mut toml::Table, kind: &str) -> Option<&'t mut toml::Table> {
+fn component<'t>(table: &'t toml::Table, kind: &str) -> Option<&'t toml::Table> {
+    table
+        .get("component")?
+        .as_array()?
+        .iter()
+        .filter_map(|c| c.as_table())
+        .find(|c| c.get("type").and_then(|t| t.as_str()) == Some(kind))
+}
+
+fn component_mut<'t>(table: &'t mut toml::Table, kind: &str) -> Option<&'t mut toml::Table> {
     table
         .get_mut("component")?
         .as_array_mut()?
@@ -199,7 +208,7 @@ impl Setup {
     /// The value of parameter `name` (its default when the file does not set it).
     pub fn get(&self, name: &str) -> Result<f64, Error> {
         let p = parameter(name)?;
-        let mut t = self.model.clone();
+        let t = &self.model;
         let missing = || Error::InvalidValue {
             key: format!("{}: {}", self.model_path.display(), p.location),
             value: "missing".into(),
@@ -214,18 +223,10 @@ impl Setup {
                 return Ok(v);
             }
             let g = self.gait(Pattern::Straight, 1.0, 0.0)?;
-            return Ok(match key {
-                "caudal_frequency_hz" => g.caudal_frequency_hz,
-                "caudal_amplitude_deg" => g.caudal_amplitude_rad.to_degrees(),
-                "flap_amplitude_deg" => g.flap_amplitude_rad.to_degrees(),
-                "swing_amplitude_deg" => g.swing_amplitude_rad.to_degrees(),
-                "outer_amplitude_ratio" => g.outer_amplitude_ratio,
-                "pectoral_phase_deg" => g.pectoral_phase_rad.to_degrees(),
-                _ => g.swing_bias_rad.to_degrees(),
-            });
+            return GaitSpec::value(&g, key).ok_or_else(missing);
         }
         let (kind, key) = p.location.split_once(' ').ok_or_else(missing)?;
-        let c = component(&mut t, kind).ok_or_else(missing)?;
+        let c = component(t, kind).ok_or_else(missing)?;
         if let Some(k) = key.strip_suffix("[2]") {
             return c
                 .get(k)
@@ -264,7 +265,7 @@ impl Setup {
             return Ok(());
         }
         let (kind, key) = p.location.split_once(' ').ok_or_else(missing)?;
-        let c = component(&mut self.model, kind).ok_or_else(missing)?;
+        let c = component_mut(&mut self.model, kind).ok_or_else(missing)?;
         if let Some(k) = key.strip_suffix("[2]") {
             let arr = c
                 .get_mut(k)

@@ -52,10 +52,12 @@ pub fn parse_list(flag: &str, s: &str) -> anyhow::Result<Vec<f64>> {
     Ok(values)
 }
 
-fn parse_twist(s: &str) -> anyhow::Result<[f64; 6]> {
-    let v = parse_list("--initial-twist", s)?;
+/// Parses the six comma-separated numbers of a twist given to `flag`; `names` spells them
+/// out in the error.
+pub fn parse_six(flag: &str, s: &str, names: &str) -> anyhow::Result<[f64; 6]> {
+    let v = parse_list(flag, s)?;
     if v.len() != 6 {
-        bail!("--initial-twist {s}: expected six comma-separated numbers vx,vy,vz,wx,wy,wz");
+        bail!("{flag} {s}: expected six comma-separated numbers {names}");
     }
     Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
 }
@@ -173,7 +175,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         ),
     };
     let twist = match &a.initial_twist {
-        Some(s) => parse_twist(s)?,
+        Some(s) => parse_six("--initial-twist", s, "vx,vy,vz,wx,wy,wz")?,
         None => [0.0; 6],
     };
     let mut inputs: Vec<PathBuf> = Vec::new();

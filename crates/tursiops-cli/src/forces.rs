@@ -8,7 +8,7 @@ use tursiops::hydro::{BodyState, ForceInput, ForceModel};
 use tursiops::robot::{JointMotion, Kinematics, Vec3};
 
 use crate::args::ForcesArgs;
-use crate::case::{load_model_spec, load_robot, parse_list};
+use crate::case::{load_model_spec, load_robot, parse_six};
 
 fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
     s.split(',')
@@ -33,10 +33,7 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     let robot = load_robot(a.robot.as_ref())?;
     let spec = load_model_spec(&a.model)?;
     let model = spec.build(&robot)?;
-    let s = parse_list("--state", &a.state)?;
-    if s.len() != 6 {
-        bail!("--state {}: expected six numbers u,v,w,p,q,r", a.state);
-    }
+    let s = parse_six("--state", &a.state, "u,v,w,p,q,r")?;
     let stroke = a.stroke_time_s.unwrap_or(f64::INFINITY);
     if stroke.is_nan() || stroke < 0.0 {
         bail!("--stroke-time {stroke}: must not be negative");
@@ -54,8 +51,8 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
                     m.rate_rad_s = deg.to_radians();
                     m.stroke_time_s = stroke;
                 } else {
-                    if let Some((lo, hi)) = joint.limits_rad()
-                        && (deg.to_radians() < lo - 1e-12 || deg.to_radians() > hi + 1e-12)
+                    if !joint.within_limits(deg.to_radians())
+                        && let Some((lo, hi)) = joint.limits_rad()
                     {
                         bail!(
                             "{flag}: joint `{name}` = {deg} deg is beyond its limit [{:.3}, {:.3}] deg",

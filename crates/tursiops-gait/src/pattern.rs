@@ -3,7 +3,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::str::FromStr;
 
-use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
+use tursiops_robot::{Joint, JointId, JointMotion, JointTrajectory, Robot};
 
 use crate::error::GaitError;
 
@@ -235,6 +235,29 @@ pub fn common_period_s(frequencies_hz: &[f64]) -> f64 {
     longest
 }
 
+/// Errors with [`GaitError::BeyondLimit`] when any of `values` (rad) lies outside the
+/// joint's limits; `what` says what was commanded.
+pub(crate) fn check_limits(
+    joint: &Joint,
+    what: &str,
+    values: impl IntoIterator<Item = f64>,
+) -> Result<(), GaitError> {
+    if let Some((lo, hi)) = joint.limits_rad() {
+        for v in values {
+            if !joint.within_limits(v) {
+                return Err(GaitError::BeyondLimit {
+                    joint: joint.name.clone(),
+                    what: what.into(),
+                    value_deg: v.to_degrees(),
+                    lower_deg: lo.to_degrees(),
+                    upper_deg: hi.to_degrees(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Quintic smootherstep ramp and its time derivative: 0 at `t <= 0`, 1 at `t >= T`,
 /// with zero first and second derivatives at both ends.
 #[inline]
@@ -372,24 +395,9 @@ impl PatternGait {
         };
         let swing = [left_right_swing[inner], left_right_swing[outer]];
         let flap = [left_right_flap[inner], left_right_flap[outer]];
-        let limit_check =
-            |id: JointId, what: &str, lo_val: f64, hi_val: f64| -> Result<(), GaitError> {
-                let joint = &robot.joints()[id.0];
-                if let Some((lo, hi)) = joint.limits_rad() {
-                    for v in [lo_val, hi_val] {
-                        if v < lo - 1e-12 || v > hi + 1e-12 {
-                            return Err(GaitError::BeyondLimit {
-                                joint: joint.name.clone(),
-                                what: what.into(),
-                                value_deg: v.to_degrees(),
-                                lower_deg: lo.to_degrees(),
-                                upper_deg: hi.to_degrees(),
-                            });
-                        }
-                    }
-                }
-                Ok(())
-            };
+        let limit_check = |id: JointId, what: &str, lo_val: f64, hi_val: f64| {
+            check_limits(&robot.joints()[id.0], what, [lo_val, hi_val])
+        };
         let c = need(caudal, &names.caudal)?;
         // A right turn mirrors the caudal offset only when the joint yaws (its axis is not
         // along y, the normal of the mirror plane).

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
 
 use crate::error::GaitError;
-use crate::pattern::{common_period_s, ramp, stroke_time};
+use crate::pattern::{check_limits, common_period_s, ramp, stroke_time};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Oscillator {
@@ -103,19 +103,11 @@ impl SinusoidalGaitBuilder<'_> {
                 reason: "must be finite and positive".into(),
             });
         }
-        if let Some((lo, hi)) = self.robot.joints()[joint.0].limits_rad() {
-            for v in [bias_rad - amplitude_rad, bias_rad + amplitude_rad] {
-                if v < lo - 1e-12 || v > hi + 1e-12 {
-                    return Err(GaitError::BeyondLimit {
-                        joint: name.into(),
-                        what: "amplitude + bias".into(),
-                        value_deg: v.to_degrees(),
-                        lower_deg: lo.to_degrees(),
-                        upper_deg: hi.to_degrees(),
-                    });
-                }
-            }
-        }
+        check_limits(
+            &self.robot.joints()[joint.0],
+            "amplitude + bias",
+            [bias_rad - amplitude_rad, bias_rad + amplitude_rad],
+        )?;
         self.oscillators.push(Oscillator {
             joint,
             amplitude_rad,

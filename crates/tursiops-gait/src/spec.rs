@@ -124,6 +124,27 @@ impl GaitSpec {
         Ok(GaitSpec { params: p, joints })
     }
 
+    /// The value of the numeric gait-file key `key` in `params`, in the file's units
+    /// (degrees for the `_deg` keys): the inverse of the parser's mapping. `None` for an
+    /// unknown or non-numeric key.
+    #[must_use]
+    pub fn value(params: &GaitParams, key: &str) -> Option<f64> {
+        Some(match key {
+            "caudal_frequency_hz" => params.caudal_frequency_hz,
+            "caudal_amplitude_deg" => params.caudal_amplitude_rad.to_degrees(),
+            "caudal_bias_deg" => params.caudal_bias_rad.to_degrees(),
+            "pectoral_frequency_hz" => params.pectoral_frequency_hz,
+            "flap_amplitude_deg" => params.flap_amplitude_rad.to_degrees(),
+            "swing_amplitude_deg" => params.swing_amplitude_rad.to_degrees(),
+            "outer_amplitude_ratio" => params.outer_amplitude_ratio,
+            "pectoral_phase_deg" => params.pectoral_phase_rad.to_degrees(),
+            "swing_bias_deg" => params.swing_bias_rad.to_degrees(),
+            "head_offset_deg" => params.head_offset_rad.to_degrees(),
+            "ramp_s" => params.ramp_s,
+            _ => return None,
+        })
+    }
+
     /// Reads and parses a gait file.
     pub fn load(path: impl AsRef<Path>) -> Result<GaitSpec, GaitError> {
         GaitSpec::load_over(path, GaitParams::default())

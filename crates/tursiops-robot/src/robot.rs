@@ -61,6 +61,14 @@ impl Joint {
         }
     }
 
+    /// Whether `angle_rad` lies within the joint's limits (to 1e-12 rad); always true for
+    /// continuous and fixed joints. The one limit check of the workspace.
+    #[must_use]
+    pub fn within_limits(&self, angle_rad: f64) -> bool {
+        self.limits_rad()
+            .is_none_or(|(lo, hi)| angle_rad >= lo - 1e-12 && angle_rad <= hi + 1e-12)
+    }
+
     /// Whether the joint moves at all.
     #[must_use]
     pub fn is_movable(&self) -> bool {
