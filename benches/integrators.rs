@@ -63,6 +63,20 @@ fn step(c: &mut Criterion) {
     group.bench_function("dopri5_fixed", |b| {
         b.iter(|| one(&mut Dopri5::default(), &mut sim, &mut t, &y0))
     });
+    // The rapier multibody: one step of the same case (the world keeps advancing).
+    let options = tursiops::rapier::RapierOptions {
+        planar: true,
+        ..Default::default()
+    };
+    let mut rapier =
+        tursiops::rapier::RapierSimulator::new(&robot, &model, &pg, options, &State(y0))
+            .expect("rapier");
+    group.bench_function("rapier", |b| {
+        b.iter(|| {
+            rapier.step().expect("step");
+            black_box(rapier.time_s())
+        })
+    });
     group.finish();
 }
 
@@ -79,6 +93,7 @@ fn simulation(c: &mut Criterion) {
                 atol: 1e-10,
             },
         ),
+        ("rapier", IntegratorKind::Rapier),
     ] {
         group.bench_function(name, |b| {
             b.iter(|| {

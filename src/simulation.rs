@@ -95,6 +95,8 @@ pub struct Simulation {
     initial_heading_rad: f64,
     record_every: usize,
     metrics_window_s: Option<f64>,
+    #[cfg(feature = "rapier")]
+    tank: Option<tursiops_rapier::Tank>,
 }
 
 impl Simulation {
@@ -129,6 +131,8 @@ impl Simulation {
             initial_heading_rad: 0.0,
             record_every: 10,
             metrics_window_s: None,
+            #[cfg(feature = "rapier")]
+            tank: None,
         }
     }
 
@@ -216,6 +220,58 @@ impl Simulation {
     pub fn record_every(mut self, n: usize) -> Simulation {
         self.record_every = n.max(1);
         self
+    }
+
+    /// Tank walls around the start point (rapier integrator only; default open water).
+    #[cfg(feature = "rapier")]
+    #[must_use]
+    pub fn tank(mut self, tank: Option<tursiops_rapier::Tank>) -> Simulation {
+        self.tank = tank;
+        self
+    }
+
+    #[cfg(feature = "rapier")]
+    fn run_rapier(
+        &self,
+        gait: &dyn JointTrajectory,
+        state: &State,
+        y: &mut StateVector,
+        steps: usize,
+        record: &mut dyn FnMut(usize, f64, &StateVector),
+    ) -> Result<usize, Error> {
+        let options = tursiops_rapier::RapierOptions {
+            dt_s: self.dt_s,
+            planar: self.dynamics.planar,
+            munk_moment: self.dynamics.munk_moment,
+            tank: self.tank,
+        };
+        let mut sim = tursiops_rapier::RapierSimulator::new(
+            &self.robot,
+            self.model.as_ref(),
+            gait,
+            options,
+            state,
+        )?;
+        sim.run(steps, |n, t, y| record(n, t, y))?;
+        *y = sim.state().0;
+        Ok(steps)
+    }
+
+    #[cfg(not(feature = "rapier"))]
+    fn run_rapier(
+        &self,
+        _gait: &dyn JointTrajectory,
+        _state: &State,
+        _y: &mut StateVector,
+        _steps: usize,
+        _record: &mut dyn FnMut(usize, f64, &StateVector),
+    ) -> Result<usize, Error> {
+        Err(Error::InvalidValue {
+            key: "integrator".into(),
+            value: "rapier".into(),
+            reason: "this build of tursiops has no rapier backend (enable the `rapier` feature)"
+                .into(),
+        })
     }
 
     /// The robot.
@@ -313,6 +369,15 @@ impl Simulation {
                     .push(dynamics.kinetic_energy(&lin, &ang));
             }
         };
+        #[cfg(feature = "rapier")]
+        if self.tank.is_some() && self.integrator != IntegratorKind::Rapier {
+            return Err(Error::InvalidValue {
+                key: "tank".into(),
+                value: "walls".into(),
+                reason: "tank walls need the rapier integrator (the native ones have no contacts)"
+                    .into(),
+            });
+        }
         let taken = match self.integrator {
             IntegratorKind::Rk4 => integrate(
                 &mut sim,
@@ -334,6 +399,7 @@ impl Simulation {
                 &mut record,
             )
             .map(|()| steps)?,
+            IntegratorKind::Rapier => self.run_rapier(gait, &state, &mut y, steps, &mut record)?,
             IntegratorKind::Dopri5 { rtol, atol } => {
                 // Output at every record interval, hit exactly; the steps in between are
                 // chosen by the error control.

@@ -327,6 +327,10 @@ pub struct GaitArgs {
     /// Drop the Munk moment from the rotational equations (the paper's truncated eq. 48).
     #[arg(long = "no-munk")]
     pub no_munk: bool,
+    /// Tank walls as colliders (rapier integrator only): `paper` for the paper's
+    /// 6.0 x 4.0 x 1.5 m tank, or LX,LY,LZ in metres; centred on the start point.
+    #[arg(long, value_name = "paper|LX,LY,LZ")]
+    pub tank: Option<String>,
     /// Initial body-frame twist vx,vy,vz,wx,wy,wz (m/s, rad/s).
     #[arg(
         long = "initial-twist",

@@ -6,6 +6,7 @@ use anyhow::{Context, bail};
 use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
 use tursiops::gait::{Direction, GaitParams, GaitSpec, JointNames, Pattern, PatternGait};
 use tursiops::hydro::{ForceModel, ModelSpec};
+use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
 use tursiops::{Simulation, SimulationResult};
 
@@ -81,6 +82,7 @@ pub struct Case {
     pub integrator_name: &'static str,
     pub dynamics: DynamicsOptions,
     pub twist: [f64; 6],
+    pub tank: Option<Tank>,
     pub duration_s: f64,
     pub dt_s: f64,
     /// The files this case read (never written over).
@@ -170,9 +172,26 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
             },
             "dopri5",
         ),
-        IntegratorArg::Rapier => bail!(
-            "--integrator rapier: the rapier backend is not implemented yet (issue #4); use rk4, dopri5 or euler"
-        ),
+        IntegratorArg::Rapier => (IntegratorKind::Rapier, "rapier"),
+    };
+    let tank = match a.tank.as_deref() {
+        None => None,
+        Some(_) if integrator != IntegratorKind::Rapier => {
+            bail!(
+                "--tank: tank walls need --integrator rapier (the native integrators have no contacts)"
+            )
+        }
+        Some("paper") => Some(Tank::paper()),
+        Some(s) => {
+            let v = parse_list("--tank", s)?;
+            if v.len() != 3 || v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+                bail!("--tank {s}: expected `paper` or three positive lengths LX,LY,LZ in metres");
+            }
+            Some(Tank {
+                size_m: [v[0], v[1], v[2]],
+                ..Tank::paper()
+            })
+        }
     };
     let twist = match &a.initial_twist {
         Some(s) => parse_six("--initial-twist", s, "vx,vy,vz,wx,wy,wz")?,
@@ -196,6 +215,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
             planar: !a.six_dof,
         },
         twist,
+        tank,
         duration_s,
         dt_s,
         inputs,
@@ -258,6 +278,7 @@ impl Case {
             .integrator(self.integrator)
             .dynamics(self.dynamics)
             .initial_twist(self.twist)
+            .tank(self.tank)
             .duration_s(self.duration_s)
             .dt_s(self.dt_s)
             .run()?;

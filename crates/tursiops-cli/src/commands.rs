@@ -284,6 +284,7 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
                     atol: 1e-10,
                 },
             ),
+            ("rapier", IntegratorKind::Rapier),
         ],
         Some(IntegratorArg::Rk4) => vec![("rk4", IntegratorKind::Rk4)],
         Some(IntegratorArg::Euler) => vec![("euler", IntegratorKind::Euler)],
@@ -294,9 +295,7 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
                 atol: 1e-10,
             },
         )],
-        Some(IntegratorArg::Rapier) => {
-            bail!("--integrator rapier: the rapier backend is not implemented yet (issue #4)")
-        }
+        Some(IntegratorArg::Rapier) => vec![("rapier", IntegratorKind::Rapier)],
     };
     let gait = GaitParams {
         pattern: Pattern::HeadAndFins,

@@ -5,7 +5,7 @@
 //! never crosses the next requested time.
 
 use crate::error::DynamicsError;
-use crate::integrators::{Integrator, OdeSystem, check, finish};
+use crate::integrators::{Integrator, OdeSystem, check_divergence, finish};
 use crate::state::StateVector;
 
 const C2: f64 = 1.0 / 5.0;
@@ -131,7 +131,7 @@ impl Dopri5 {
         }
         self.accepted = 0;
         self.rejected = 0;
-        check(t0, y)?;
+        check_divergence(t0, y)?;
         observe(0, t0, y);
         let mut t = t0;
         let mut k1 = sys.derivative(t, y);
@@ -146,7 +146,7 @@ impl Dopri5 {
                     t = if last { target } else { t + step };
                     *y = y1;
                     finish(sys, y);
-                    check(t, y)?;
+                    check_divergence(t, y)?;
                     k1 = if sys.planar() {
                         sys.derivative(t, y)
                     } else {

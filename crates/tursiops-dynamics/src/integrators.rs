@@ -117,6 +117,10 @@ pub enum IntegratorKind {
         /// Absolute tolerance.
         atol: f64,
     },
+    /// The rapier3d multibody backend (crate `tursiops-rapier`): body, head and fins as
+    /// rigid bodies on multibody joints, first order, fixed step. Run by the facade's
+    /// `Simulation` when its `rapier` feature is on; [`integrate`] cannot run it.
+    Rapier,
 }
 
 /// Bounds beyond which a state is said to have diverged.
@@ -139,8 +143,11 @@ const NAMES: [&str; 13] = [
 ];
 
 /// Checks a state for divergence: any non-finite entry, a speed beyond 100 m/s or a rate
-/// beyond 1000 rad/s.
-pub(crate) fn check(t: f64, y: &StateVector) -> Result<(), DynamicsError> {
+/// beyond 1000 rad/s. Every integrator, native or not, stops on its error.
+///
+/// # Errors
+/// [`DynamicsError::Diverged`] naming the time, the variable and its value.
+pub fn check_divergence(t: f64, y: &StateVector) -> Result<(), DynamicsError> {
     for (i, v) in y.iter().enumerate() {
         let bound = match i {
             7..=9 => MAX_SPEED_M_S,
@@ -191,13 +198,13 @@ where
             reason: "the time step must be finite and positive".into(),
         });
     }
-    check(t0, y)?;
+    check_divergence(t0, y)?;
     observe(0, t0, y);
     for n in 1..=steps {
         let t = t0 + (n - 1) as f64 * dt;
         integrator.step(sys, t, y, dt);
         let t1 = t0 + n as f64 * dt;
-        check(t1, y)?;
+        check_divergence(t1, y)?;
         observe(n, t1, y);
     }
     Ok(())

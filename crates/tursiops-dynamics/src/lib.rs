@@ -31,6 +31,8 @@ mod state;
 pub use body::{BodyDynamics, DynamicsOptions};
 pub use dopri5::Dopri5;
 pub use error::DynamicsError;
-pub use integrators::{Integrator, IntegratorKind, OdeSystem, Rk4, SemiImplicitEuler, integrate};
+pub use integrators::{
+    Integrator, IntegratorKind, OdeSystem, Rk4, SemiImplicitEuler, check_divergence, integrate,
+};
 pub use simulator::{FreeBody, Simulator, kirchhoff_derivative};
 pub use state::{STATE_DIM, State, StateVector};

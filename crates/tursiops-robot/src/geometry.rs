@@ -3,7 +3,7 @@
 //! planform area of each link, so that the hand-entered hydrodynamic annotations of a new
 //! robot can be checked against its geometry.
 
-use nalgebra::Point3;
+use nalgebra::{Isometry3, Point3};
 use parry3d_f64::math::Vector as PVec;
 use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, Shape};
 
@@ -22,6 +22,61 @@ pub struct GeometrySummary {
     pub link_areas_m2: Vec<(String, f64)>,
     /// Collision shapes that could not be measured (meshes), by link name.
     pub unsupported: Vec<String>,
+}
+
+/// A collision primitive of a link, in the shape's own frame (URDF conventions: the
+/// cylinder's and capsule's axis is z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CollisionShape {
+    /// A box with these half extents, m.
+    Box {
+        /// Half extents along x, y, z, m.
+        half_extents_m: Vec3,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// A cylinder along z.
+    Cylinder {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length, m.
+        length_m: f64,
+    },
+    /// A capsule along z (length of the cylindrical part).
+    Capsule {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length, m.
+        length_m: f64,
+    },
+}
+
+impl crate::robot::Link {
+    /// The link's collision primitives with their poses in the link frame; meshes are
+    /// skipped (see [`GeometrySummary::unsupported`]).
+    pub fn collision_shapes(&self) -> impl Iterator<Item = (Isometry3<f64>, CollisionShape)> + '_ {
+        self.collision.iter().filter_map(|(pose, g)| {
+            let shape = match *g {
+                urdf_rs::Geometry::Box { size } => CollisionShape::Box {
+                    half_extents_m: Vec3::new(size.0[0], size.0[1], size.0[2]).abs() / 2.0,
+                },
+                urdf_rs::Geometry::Sphere { radius } => CollisionShape::Sphere { radius_m: radius },
+                urdf_rs::Geometry::Cylinder { radius, length } => CollisionShape::Cylinder {
+                    radius_m: radius,
+                    length_m: length,
+                },
+                urdf_rs::Geometry::Capsule { radius, length } => CollisionShape::Capsule {
+                    radius_m: radius,
+                    length_m: length,
+                },
+                urdf_rs::Geometry::Mesh { .. } => return None,
+            };
+            Some((*pose, shape))
+        })
+    }
 }
 
 impl Robot {

@@ -20,7 +20,7 @@ mod robot;
 mod spec;
 
 pub use error::RobotError;
-pub use geometry::GeometrySummary;
+pub use geometry::{CollisionShape, GeometrySummary};
 pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics};
 pub use robot::{
     AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot,

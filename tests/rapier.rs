@@ -1,0 +1,87 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! The rapier backend through the facade: a Pattern III turn against the native RK4, and
+//! a long run inside the paper's tank.
+#![cfg(feature = "rapier")]
+
+use tursiops::dynamics::{IntegratorKind, State};
+use tursiops::gait::PatternGait;
+use tursiops::hydro::ModelSpec;
+use tursiops::rapier::{RapierOptions, RapierSimulator, Tank};
+use tursiops::robot::Robot;
+use tursiops::{GaitParams, Pattern, Simulation};
+
+#[test]
+fn rapier_and_rk4_agree_on_a_pattern_iii_turn_at_30_degrees() {
+    let gait = GaitParams {
+        pattern: Pattern::HeadOffset,
+        head_offset_rad: 30f64.to_radians(),
+        ..GaitParams::default()
+    };
+    let run = |kind| {
+        Simulation::dolphin()
+            .unwrap()
+            .gait(gait)
+            .integrator(kind)
+            .duration_s(150.0)
+            .run()
+            .unwrap()
+            .metrics
+    };
+    let native = run(IntegratorKind::Rk4);
+    let rapier = run(IntegratorKind::Rapier);
+    assert!(native.settled && rapier.settled);
+    let yaw = (rapier.yaw_rate_rad_s - native.yaw_rate_rad_s).abs() / native.yaw_rate_rad_s.abs();
+    let radius = (rapier.radius_m - native.radius_m).abs() / native.radius_m;
+    assert!(
+        yaw < 0.03,
+        "yaw rate {} vs {}",
+        rapier.yaw_rate_rad_s,
+        native.yaw_rate_rad_s
+    );
+    assert!(
+        radius < 0.03,
+        "radius {} vs {}",
+        rapier.radius_m,
+        native.radius_m
+    );
+}
+
+#[test]
+fn with_tank_walls_a_600_s_straight_run_stays_inside_the_tank() {
+    let robot = Robot::dolphin().unwrap();
+    let model = ModelSpec::paper().unwrap().build(&robot).unwrap();
+    // Straight ahead at about 0.23 m/s: without walls it would leave the 6 m tank
+    // within 15 s.
+    let gait = PatternGait::with_joints(
+        &robot,
+        GaitParams {
+            pattern: Pattern::Straight,
+            ..GaitParams::default()
+        },
+        &Default::default(),
+    )
+    .unwrap();
+    let options = RapierOptions {
+        dt_s: 4e-3,
+        planar: true,
+        tank: Some(Tank::paper()),
+        ..RapierOptions::default()
+    };
+    let mut sim = RapierSimulator::new(&robot, &model, &gait, options, &State::rest()).unwrap();
+    let mut travelled = 0.0;
+    let mut last = sim.state().position();
+    while sim.time_s() < 600.0 - 1e-9 {
+        for _ in 0..25 {
+            sim.step().unwrap();
+        }
+        assert!(
+            sim.inside_tank(),
+            "a link left the tank at t = {:.1} s",
+            sim.time_s()
+        );
+        let p = sim.state().position();
+        travelled += (p - last).norm();
+        last = p;
+    }
+    assert!(travelled > 60.0, "swam only {travelled} m");
+}
