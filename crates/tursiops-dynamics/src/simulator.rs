@@ -16,6 +16,8 @@ pub struct Simulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> {
     dynamics: BodyDynamics,
     motions: Vec<JointMotion>,
     kinematics: Kinematics,
+    /// The time the joint motions and kinematics were last computed for.
+    kinematics_time_s: f64,
 }
 
 impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G> {
@@ -29,6 +31,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
             dynamics,
             motions: vec![JointMotion::default(); robot.joints().len()],
             kinematics: Kinematics::new(robot),
+            kinematics_time_s: f64::NAN,
         }
     }
 
@@ -46,9 +49,19 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
 
     /// Updates the joint motions and kinematics for time `t` and returns the wrench on a
     /// body in `state`.
+    ///
+    /// The gait and the kinematics depend on time only, so they are computed once per
+    /// distinct time: RK4's second and third stages share `t + dt/2`, and its last stage's
+    /// `t + dt` is the next step's first (equal to a few ulps, the rounding of
+    /// `t0 + n dt` against `t + dt`; the angles then differ by less than 1e-15 rad).
     pub fn wrench(&mut self, t: f64, state: &State) -> Wrench {
-        self.gait.sample(t, &mut self.motions);
-        self.kinematics.update(self.robot, &self.motions);
+        if (t - self.kinematics_time_s).abs() > 4.0 * f64::EPSILON * t.abs().max(1.0)
+            || self.kinematics_time_s.is_nan()
+        {
+            self.gait.sample(t, &mut self.motions);
+            self.kinematics.update(self.robot, &self.motions);
+            self.kinematics_time_s = t;
+        }
         let body = BodyState {
             linear_velocity_m_s: state.linear_velocity(),
             angular_velocity_rad_s: state.angular_velocity(),

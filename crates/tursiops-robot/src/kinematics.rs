@@ -99,6 +99,10 @@ struct LinkFrame {
     omega: Vec3,
     vel: Vec3,
     stroke: f64,
+    /// The motion of the parent joint this frame was computed for (`None`: never).
+    motion: Option<JointMotion>,
+    /// Whether the last update changed this frame.
+    changed: bool,
 }
 
 impl Default for LinkFrame {
@@ -109,6 +113,8 @@ impl Default for LinkFrame {
             omega: Vec3::zeros(),
             vel: Vec3::zeros(),
             stroke: f64::INFINITY,
+            motion: None,
+            changed: true,
         }
     }
 }
@@ -195,12 +201,21 @@ impl Kinematics {
     }
 
     /// Recomputes every element's kinematics for the given joint motions (indexed by
-    /// `JointId`; a shorter slice holds the remaining joints at rest).
+    /// `JointId`; a shorter slice holds the remaining joints at rest). Links whose joint
+    /// motion and parent are unchanged since the last update keep their frames (a held
+    /// head or fin costs nothing).
     pub fn update(&mut self, robot: &Robot, motions: &[JointMotion]) {
+        let root = &mut self.slots[0].1;
+        root.changed = root.motion.is_none(); // the root frame never moves: first time only
+        root.motion = Some(JointMotion::default());
         for i in 1..self.slots.len() {
             let Some(jd) = self.slots[i].0 else { continue };
             let m = motions.get(jd.joint).copied().unwrap_or_default();
             let p = self.slots[jd.parent].1;
+            if !p.changed && self.slots[jd.child].1.motion == Some(m) {
+                self.slots[jd.child].1.changed = false;
+                continue;
+            }
             let r_joint = p.rot * jd.origin_rot;
             let axis = r_joint * jd.axis;
             let rot = r_joint * rotation(&jd.axis, m.angle_rad);
@@ -222,10 +237,15 @@ impl Kinematics {
                 omega,
                 vel,
                 stroke: own_stroke.min(p.stroke),
+                motion: Some(m),
+                changed: true,
             };
         }
         for (out, s) in self.surfaces.iter_mut().zip(&robot.surfaces) {
             let f = &self.slots[s.link.0].1;
+            if !f.changed {
+                continue;
+            }
             let pos = f.origin + f.rot * s.centroid_m;
             *out = ElementKinematics {
                 position_m: pos,
@@ -238,6 +258,9 @@ impl Kinematics {
         }
         if let (Some(out), Some(h)) = (self.head.as_mut(), robot.head.as_ref()) {
             let f = &self.slots[h.link.0].1;
+            if !f.changed {
+                return;
+            }
             let pos = f.origin + f.rot * h.centroid_m;
             *out = ElementKinematics {
                 position_m: pos,
