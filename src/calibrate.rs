@@ -360,7 +360,22 @@ pub struct SeriesCheck {
 }
 
 impl SeriesCheck {
-    /// Relative errors of (yaw min, yaw max, radius min, radius max).
+    /// The paper's trend as penalties, one per adjacent pair of cases and quantity: how far
+    /// the yaw rate falls or the radius rises from one swept value to the next, relative
+    /// to the reported maximum (zero when the trend holds).
+    #[must_use]
+    pub fn trend_violations(&self) -> Vec<f64> {
+        let mut v = Vec::with_capacity(2 * self.cases.len());
+        for w in self.cases.windows(2) {
+            let (a, b) = (&w[0].1, &w[1].1);
+            v.push((a.yaw_rate_rad_s - b.yaw_rate_rad_s).max(0.0) / self.yaw_reported.1.abs());
+            v.push((b.radius_m - a.radius_m).max(0.0) / self.radius_reported.1.abs());
+        }
+        v
+    }
+
+    /// Relative errors of the simulated against the reported numbers: (yaw min, yaw max,
+    /// radius min, radius max).
     #[must_use]
     pub fn relative_errors(&self) -> [f64; 4] {
         let rel = |s: f64, r: f64| (s - r) / r;
@@ -437,7 +452,21 @@ fn check(s: &Series, cases: Vec<(f64, TurningMetrics)>) -> SeriesCheck {
 /// The residuals calibration minimises: relative errors of every reported number (four
 /// per series) and of every measured point's radius and yaw rate.
 pub fn residuals(setup: &Setup, reference: &Reference) -> Result<Vec<f64>, Error> {
+    Ok(objective(setup, reference)?.0)
+}
+
+/// Weight of a trend violation against a relative error in the calibration objective: a
+/// fall of the yaw rate by 0.1% of its reported maximum where the paper says it rises
+/// costs as much as a 10% error on a reported number (weight 10 was too weak: the fit
+/// traded a 0.4% reversal in Pattern II for a lower RMS).
+pub const TREND_WEIGHT: f64 = 100.0;
+
+/// The calibration objective: the residuals of [`residuals`], then the weighted trend
+/// violations of every series ([`SeriesCheck::trend_violations`], zero when the paper's
+/// trends hold).
+fn objective(setup: &Setup, reference: &Reference) -> Result<(Vec<f64>, Vec<f64>), Error> {
     let mut r = Vec::new();
+    let mut trends = Vec::new();
     if !reference.series.is_empty() {
         for c in validate(
             setup,
@@ -447,6 +476,7 @@ pub fn residuals(setup: &Setup, reference: &Reference) -> Result<Vec<f64>, Error
             },
         )? {
             r.extend(c.relative_errors());
+            trends.extend(c.trend_violations().into_iter().map(|v| TREND_WEIGHT * v));
         }
     }
     let pts: Vec<TurningMetrics> = reference
@@ -468,9 +498,20 @@ pub fn residuals(setup: &Setup, reference: &Reference) -> Result<Vec<f64>, Error
             r.push((m.radius_m - rad) / rad.abs().max(1e-9));
         }
     }
-    Ok(r.into_iter()
-        .map(|v| if v.is_finite() { v } else { 1e3 })
-        .collect())
+    let finite = |v: Vec<f64>| {
+        v.into_iter()
+            .map(|v| if v.is_finite() { v } else { 1e3 })
+            .collect()
+    };
+    Ok((finite(r), finite(trends)))
+}
+
+/// The objective as one vector, and how many of its entries are the reported numbers.
+fn stacked(setup: &Setup, reference: &Reference) -> Result<(Vec<f64>, usize), Error> {
+    let (mut r, trends) = objective(setup, reference)?;
+    let n = r.len();
+    r.extend(trends);
+    Ok((r, n))
 }
 
 /// What a calibration found.
@@ -493,8 +534,38 @@ pub struct Calibration {
     pub rms: f64,
     /// Levenberg-Marquardt iterations taken.
     pub iterations: usize,
+    /// Why the iteration stopped.
+    pub stop: StopReason,
     /// Parameters (or combinations) the data cannot determine, in words.
     pub unidentifiable: Vec<String>,
+}
+
+/// Why Levenberg-Marquardt stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    /// The last step reduced the cost by less than 1e-10 of itself.
+    Converged,
+    /// No step tried (eight damping values) reduced the cost: a local minimum, or a start
+    /// point too far from one for the linearisation to help.
+    NoDescent,
+    /// The iteration limit was reached while the cost was still falling.
+    IterationLimit,
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StopReason::Converged => {
+                "converged (the last step changed the cost by less than 1e-10 of it)"
+            }
+            StopReason::NoDescent => {
+                "no step reduced the cost (a local minimum, or a start too far from one)"
+            }
+            StopReason::IterationLimit => {
+                "iteration limit reached while the cost was still falling"
+            }
+        })
+    }
 }
 
 fn rms(r: &[f64]) -> f64 {
@@ -551,7 +622,8 @@ pub fn calibrate(
     let mut x: Vec<f64> = initial.iter().zip(&scale).map(|(v, s)| v / s).collect();
     clamp(&mut x);
     apply(setup, &x)?;
-    let mut r = residuals(setup, reference)?;
+    // Reported numbers first, then the trend penalties (zero when the trends hold).
+    let (mut r, numbers) = stacked(setup, reference)?;
     let nr = r.len();
     let mut cost = r.iter().map(|v| v * v).sum::<f64>();
     let mut lambda = 1e-2;
@@ -571,13 +643,13 @@ pub fn calibrate(
             };
             xp[k] += sign * h;
             apply(setup, &xp)?;
-            let rp = match residuals(setup, reference) {
-                Ok(rp) => rp,
+            let rp = match stacked(setup, reference) {
+                Ok((rp, _)) => rp,
                 Err(_) => {
                     sign = -sign;
                     xp[k] = x[k] + sign * h;
                     apply(setup, &xp)?;
-                    residuals(setup, reference)?
+                    stacked(setup, reference)?.0
                 }
             };
             for i in 0..nr {
@@ -588,6 +660,7 @@ pub fn calibrate(
         Ok(j)
     };
     let mut j = jacobian(setup, &x, &r)?;
+    let mut stop = StopReason::IterationLimit;
     while iterations < max_iterations {
         iterations += 1;
         // Normal equations (J^T J + lambda diag(J^T J)) dx = -J^T r.
@@ -597,6 +670,7 @@ pub fn calibrate(
             jtr[(k, 0)] = (0..nr).map(|i| j[(i, k)] * r[i]).sum();
         }
         let mut improved = false;
+        let mut descended = false;
         for _ in 0..8 {
             let mut a = jtj.clone();
             for k in 0..np {
@@ -611,7 +685,7 @@ pub fn calibrate(
             clamp(&mut xn);
             apply(setup, &xn)?;
             // An infeasible trial point (beyond a joint limit, diverging) is a rejected step.
-            let Ok(rn) = residuals(setup, reference) else {
+            let Ok((rn, _)) = stacked(setup, reference) else {
                 lambda *= 4.0;
                 continue;
             };
@@ -623,13 +697,19 @@ pub fn calibrate(
                 cost = cn;
                 lambda = (lambda / 3.0).max(1e-7);
                 improved = !small;
+                descended = true;
                 break;
             }
             lambda *= 4.0;
         }
         apply(setup, &x)?;
-        progress(iterations, rms(&r));
+        progress(iterations, rms(&r[..numbers]));
         if !improved {
+            stop = if descended {
+                StopReason::Converged
+            } else {
+                StopReason::NoDescent
+            };
             break;
         }
         j = jacobian(setup, &x, &r)?;
@@ -702,9 +782,10 @@ pub fn calibrate(
         values,
         std_errors,
         correlation,
-        rms: rms(&r),
-        residuals: r,
+        rms: rms(&r[..numbers]),
+        residuals: r[..numbers].to_vec(),
         iterations,
+        stop,
         unidentifiable,
     })
 }
@@ -713,6 +794,14 @@ pub fn calibrate(
 pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &str) -> String {
     let mut t = setup.model.clone();
     let mut prov = toml::Table::new();
+    prov.insert(
+        "start".into(),
+        toml::Value::String(setup.model_path.display().to_string()),
+    );
+    // A model calibrated from a calibrated model keeps the record of the earlier fit.
+    if let Some(earlier) = t.remove("provenance") {
+        prov.insert("start_provenance".into(), earlier);
+    }
     prov.insert(
         "fitted".into(),
         toml::Value::Array(
@@ -729,9 +818,11 @@ pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &st
     prov.insert("when".into(), toml::Value::String(when.to_string()));
     prov.insert(
         "method".into(),
-        toml::Value::String(
-            "Levenberg-Marquardt on relative errors, fixed 40% window, planar, dopri5".into(),
-        ),
+        toml::Value::String(format!(
+            "Levenberg-Marquardt on relative errors and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
+            setup.window_s.unwrap_or(setup.duration_s),
+            setup.duration_s
+        )),
     );
     prov.insert("rms_relative_error".into(), toml::Value::Float(cal.rms));
     let mut se = toml::Table::new();

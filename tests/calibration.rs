@@ -97,3 +97,50 @@ fn a_parameter_the_data_cannot_see_is_reported() {
     );
     assert!(cal.std_errors[0].is_nan());
 }
+
+#[test]
+fn trend_violations_are_zero_when_the_trend_holds_and_measure_a_reversal() {
+    use tursiops::calibrate::SeriesCheck;
+    use tursiops::metrics::TurningMetrics;
+    let m = |yaw: f64, radius: f64| TurningMetrics {
+        yaw_rate_rad_s: yaw,
+        radius_m: radius,
+        radius_bl: radius,
+        speed_m_s: yaw * radius,
+        settled: true,
+        transient_s: 0.0,
+        cycles: 10,
+        fit_rms_m: 0.0,
+        centre_m: [0.0, 0.0],
+    };
+    let check = |cases: Vec<(f64, TurningMetrics)>| SeriesCheck {
+        name: "II".into(),
+        pattern: "II".into(),
+        sweep: "pectoral_frequency_hz".into(),
+        cases,
+        yaw_reported: (0.1, 0.2),
+        yaw_simulated: (0.1, 0.2),
+        radius_reported: (0.5, 1.0),
+        radius_simulated: (0.5, 1.0),
+        trend_holds: true,
+    };
+    let good = check(vec![
+        (0.5, m(0.10, 1.0)),
+        (1.0, m(0.15, 0.8)),
+        (2.0, m(0.2, 0.5)),
+    ]);
+    assert!(good.trend_violations().iter().all(|v| *v == 0.0));
+    // Yaw falls by 0.02 (10% of the reported maximum 0.2) and radius rises by 0.1.
+    let bad = check(vec![
+        (0.5, m(0.15, 0.8)),
+        (1.0, m(0.13, 0.9)),
+        (2.0, m(0.2, 0.5)),
+    ]);
+    let v = bad.trend_violations();
+    assert_eq!(v.len(), 4);
+    assert!(
+        (v[0] - 0.1).abs() < 1e-12 && (v[1] - 0.1).abs() < 1e-12,
+        "{v:?}"
+    );
+    assert!(v[2] == 0.0 && v[3] == 0.0, "{v:?}");
+}

@@ -93,11 +93,12 @@ pub struct CalibrateArgs {
     /// Maximum Levenberg-Marquardt iterations.
     #[arg(long, value_name = "N", default_value_t = 30)]
     pub iterations: usize,
-    /// Simulated duration of each case, s.
+    /// Simulated duration of each case, s (the metrics are averaged over its last 40%;
+    /// the default, as `validate`'s, is long enough for Pattern II to settle).
     #[arg(
         long = "duration",
         value_name = "S",
-        default_value_t = 120.0,
+        default_value_t = 300.0,
         allow_negative_numbers = true
     )]
     pub duration_s: f64,

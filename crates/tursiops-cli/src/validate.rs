@@ -218,6 +218,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 "std_errors": cal.std_errors.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
                 "correlation": cal.correlation.iter().map(|r| r.iter().map(|v| finite(*v)).collect::<Vec<_>>()).collect::<Vec<_>>(),
                 "residuals": cal.residuals, "rms_relative_error": cal.rms, "iterations": cal.iterations,
+                "stop": cal.stop.to_string(),
                 "unidentifiable": cal.unidentifiable,
             }))?
         );
@@ -229,6 +230,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             cal.iterations,
             cal.rms
         );
+        println!("  stopped: {}", cal.stop);
         for (k, n) in cal.names.iter().enumerate() {
             println!(
                 "  {:<28} {:>12.6} +- {:<12.3e} (start {:.6})",
