@@ -51,7 +51,18 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // Every joint moving (angles nudged each call, so no link keeps its frame), and every
+    // joint held (all links skipped), the two ends of what a gait costs.
     group.bench_function("kinematics_update", |b| {
+        let mut moving = motions.clone();
+        b.iter(|| {
+            for m in moving.iter_mut() {
+                m.angle_rad += 1e-9;
+            }
+            kin.update(black_box(&robot), black_box(&moving))
+        })
+    });
+    group.bench_function("kinematics_update_held", |b| {
         b.iter(|| kin.update(black_box(&robot), black_box(&motions)))
     });
     group.finish();
