@@ -332,7 +332,6 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         }
 
         let mut driven = vec![None; robot.joints().len()];
-        let mut multibody = None;
         for (j, joint) in robot.joints().iter().enumerate() {
             let parent_offset = if joint.parent.0 == 0 {
                 root_com
@@ -389,28 +388,23 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
                 });
             }
         }
-        if let Some(link) = world.multibody_joints.rigid_body_link(bodies[0]) {
-            multibody = Some(link.multibody);
-        }
-        let multibody = match multibody {
-            Some(m) => {
-                // Rapier damps every angular degree of freedom by default (0.1); the fluid
-                // is the only damping here.
-                if let Some(mb) = world.multibody_joints.get_multibody_mut(m) {
-                    mb.damping_mut().fill(0.0);
-                }
-                m
-            }
-            None => {
-                // A robot of one link: rapier builds no multibody; make it one by a
-                // fixed joint to a massless helper would change nothing, so refuse.
-                return Err(invalid(
+        // A robot of one link gives rapier no multibody (and tursiops no joints to drive).
+        let multibody = world
+            .multibody_joints
+            .rigid_body_link(bodies[0])
+            .map(|link| link.multibody)
+            .ok_or_else(|| {
+                invalid(
                     "robot",
                     robot.name().to_string(),
                     "the rapier backend needs a robot with at least one joint",
-                ));
-            }
-        };
+                )
+            })?;
+        // Rapier damps every angular degree of freedom by default (0.1); the fluid is the
+        // only damping here.
+        if let Some(mb) = world.multibody_joints.get_multibody_mut(multibody) {
+            mb.damping_mut().fill(0.0);
+        }
 
         if let Some(tank) = options.tank {
             let c = Vec3::from(tank.centre_m);
@@ -714,20 +708,29 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         let (xr0, qr0) = (x0 + q0 * self.root_com, q0);
         let w0_world = q0 * self.ang;
         let v0_root = q0 * (self.lin + self.ang.cross(&self.root_com));
+        const P: [usize; 3] = [0, 1, 5];
+        // Factorised once for the passes: the (u, v, r) block in planar mode, else all of M.
+        let planar_lu = self
+            .options
+            .planar
+            .then(|| Matrix3::from_fn(|a, b| m[(P[a], P[b])]).lu());
+        let full = if self.options.planar {
+            None
+        } else {
+            m.cholesky()
+        };
         let (mut x, mut q) = (x1, q1);
         for pass in 0..PASSES {
             let qi = q.inverse();
             let lin_b = qi * lin_w;
             let ang_b = qi * (ang_w + (x1 - x).cross(&lin_w));
             let rhs = Vector6::new(lin_b.x, lin_b.y, lin_b.z, ang_b.x, ang_b.y, ang_b.z);
-            let nu = if self.options.planar {
-                const P: [usize; 3] = [0, 1, 5];
-                let sub = Matrix3::from_fn(|a, b| m[(P[a], P[b])]);
+            let nu = if let Some(lu) = &planar_lu {
                 let r = nalgebra::Vector3::new(rhs[0], rhs[1], rhs[5]);
-                let s = sub.lu().solve(&r).unwrap_or(r * f64::NAN);
+                let s = lu.solve(&r).unwrap_or(r * f64::NAN);
                 Vector6::new(s[0], s[1], 0.0, 0.0, 0.0, s[2])
             } else {
-                m.cholesky()
+                full.as_ref()
                     .map_or(Vector6::repeat(f64::NAN), |c| c.solve(&rhs))
             };
             self.lin = Vec3::new(nu[0], nu[1], nu[2]);
