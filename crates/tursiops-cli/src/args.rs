@@ -55,12 +55,8 @@ pub struct ValidateArgs {
     /// Reference file (`[[series]]`, see reference/paper-turning.toml); default: the paper's.
     #[arg(long, value_name = "FILE")]
     pub reference: Option<PathBuf>,
-    /// Robot description (default: the embedded dolphin).
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
-    /// Force model (default: the embedded, calibrated paper model).
-    #[arg(long, value_name = "M", default_value = "paper")]
-    pub model: String,
+    #[command(flatten)]
+    pub setup: SetupArgs,
     /// Exit with status 1 when any relative error exceeds X.
     #[arg(
         long = "max-rel-error",
@@ -81,12 +77,9 @@ pub struct CalibrateArgs {
     /// Comma list of the parameters to fit (see `--list`).
     #[arg(long, value_name = "NAME,...")]
     pub free: String,
-    /// Robot description (default: the embedded dolphin).
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
-    /// Starting model.
-    #[arg(long, value_name = "M", default_value = "paper")]
-    pub model: String,
+    /// The robot and the starting model.
+    #[command(flatten)]
+    pub setup: SetupArgs,
     /// Write the calibrated model file here.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -109,12 +102,8 @@ pub struct CalibrateArgs {
 
 #[derive(Debug, Args)]
 pub struct ForcesArgs {
-    /// Robot description (default: the embedded dolphin).
-    #[arg(long, value_name = "FILE")]
-    pub robot: Option<PathBuf>,
-    /// Force model: a model file, `paper` or `none`.
-    #[arg(long, value_name = "M", default_value = "paper")]
-    pub model: String,
+    #[command(flatten)]
+    pub setup: SetupArgs,
     /// Body-frame twist u,v,w,p,q,r (m/s, rad/s).
     #[arg(
         long,
@@ -221,15 +210,23 @@ pub enum DirectionArg {
     Right,
 }
 
-/// Robot, model and gait options shared by the simulating subcommands.
+/// Robot and force-model options shared by the subcommands that simulate.
 #[derive(Debug, Args, Clone)]
-pub struct GaitArgs {
+pub struct SetupArgs {
     /// Robot description (default: the embedded dolphin).
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
-    /// Force model: a model file, `paper` (the embedded default) or `none` (no fluid forces).
+    /// Force model: a model file, `paper` (the embedded, calibrated default) or `none` (no
+    /// fluid forces).
     #[arg(long, value_name = "M", default_value = "paper")]
     pub model: String,
+}
+
+/// Robot, model and gait options shared by the simulating subcommands.
+#[derive(Debug, Args, Clone)]
+pub struct GaitArgs {
+    #[command(flatten)]
+    pub setup: SetupArgs,
     /// Gait file (TOML, see the README); flags given on the command line override it.
     #[arg(long, value_name = "FILE")]
     pub gait: Option<PathBuf>,

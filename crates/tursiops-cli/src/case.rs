@@ -10,7 +10,7 @@ use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
 use tursiops::{Simulation, SimulationResult};
 
-use crate::args::{DirectionArg, GaitArgs, IntegratorArg};
+use crate::args::{DirectionArg, GaitArgs, IntegratorArg, SetupArgs};
 use crate::output::{RunRecord, finite};
 
 pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
@@ -71,6 +71,16 @@ fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
     }
 }
 
+impl SetupArgs {
+    /// The robot and the model file these flags name.
+    pub fn load(&self) -> anyhow::Result<(Robot, ModelSpec)> {
+        Ok((
+            load_robot(self.robot.as_ref())?,
+            load_model_spec(&self.model)?,
+        ))
+    }
+}
+
 /// Everything a simulating subcommand needs, validated.
 #[derive(Clone)]
 pub struct Case {
@@ -97,8 +107,7 @@ pub struct Lists {
 
 /// Builds the base case and the value lists from the flags.
 pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
-    let robot = load_robot(a.robot.as_ref())?;
-    let model = load_model_spec(&a.model)?;
+    let (robot, model) = a.setup.load()?;
     model.build(&robot)?;
     // Gait parameters: defaults, then the model's calibrated `[gait_defaults]`, then a gait
     // file, then flags.
@@ -198,10 +207,10 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         None => [0.0; 6],
     };
     let mut inputs: Vec<PathBuf> = Vec::new();
-    inputs.extend(a.robot.iter().cloned());
+    inputs.extend(a.setup.robot.iter().cloned());
     inputs.extend(a.gait.iter().cloned());
-    if Path::new(&a.model).exists() {
-        inputs.push(PathBuf::from(&a.model));
+    if Path::new(&a.setup.model).exists() {
+        inputs.push(PathBuf::from(&a.setup.model));
     }
     let base = Case {
         robot,

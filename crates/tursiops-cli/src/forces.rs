@@ -8,7 +8,7 @@ use tursiops::hydro::{BodyState, ForceInput, ForceModel};
 use tursiops::robot::{JointMotion, Kinematics, Vec3};
 
 use crate::args::ForcesArgs;
-use crate::case::{load_model_spec, load_robot, parse_six};
+use crate::case::parse_six;
 
 fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
     s.split(',')
@@ -30,8 +30,7 @@ fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
 }
 
 pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
-    let robot = load_robot(a.robot.as_ref())?;
-    let spec = load_model_spec(&a.model)?;
+    let (robot, spec) = a.setup.load()?;
     let model = spec.build(&robot)?;
     let s = parse_six("--state", &a.state, "u,v,w,p,q,r")?;
     let stroke = a.stroke_time_s.unwrap_or(f64::INFINITY);

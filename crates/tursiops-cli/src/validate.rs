@@ -10,7 +10,6 @@ use tursiops::calibrate::{Setup, calibrate as fit, calibrated_model, validate as
 use tursiops::reference::Reference;
 
 use crate::args::{CalibrateArgs, ValidateArgs};
-use crate::case::{load_model_spec, load_robot};
 use crate::output::{finite, write_atomic};
 
 fn load_reference(path: Option<&Path>) -> anyhow::Result<Reference> {
@@ -35,8 +34,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     {
         bail!("--max-rel-error {x}: must be a finite positive number");
     }
-    let robot = load_robot(a.robot.as_ref())?;
-    let spec = load_model_spec(&a.model)?;
+    let (robot, spec) = a.setup.load()?;
     let setup = Setup::new(robot, &spec);
     let checks = check(&setup, &reference)?;
     let mut worst: f64 = 0.0;
@@ -152,8 +150,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
 
 pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     let reference = Reference::load(&a.data)?;
-    let robot = load_robot(a.robot.as_ref())?;
-    let spec = load_model_spec(&a.model)?;
+    let (robot, spec) = a.setup.load()?;
     if !(a.duration_s.is_finite() && a.duration_s > 10.0) {
         bail!(
             "--duration {}: must be finite and longer than 10 s",
@@ -195,7 +192,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             .unwrap_or_default();
         let text = calibrated_model(&setup, &cal, &a.data, &when);
         let mut inputs: Vec<&Path> = vec![a.data.as_path()];
-        let mp = Path::new(&a.model);
+        let mp = Path::new(&a.setup.model);
         if mp.exists() {
             inputs.push(mp);
         }
