@@ -208,9 +208,6 @@ pub struct RapierSimulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Siz
     multibody: MultibodyIndex,
     /// Rigid body of every link (indexed by `LinkId`).
     bodies: Vec<RigidBodyHandle>,
-    /// Mass, centre of mass and inertia of every link in its rigid body's frame (rapier
-    /// computes its own copy lazily, during the first step).
-    inertials: Vec<(f64, Vec3, Matrix3<f64>)>,
     /// For every joint that moves: its multibody link and degree of freedom.
     driven: Vec<Option<Driven>>,
     /// For every joint: the links it carries (its subtree), indexed by `LinkId`.
@@ -274,14 +271,12 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             start.attitude(),
         );
         let mut bodies = Vec::with_capacity(links.len());
-        let mut inertials = Vec::with_capacity(links.len());
         for (i, link) in links.iter().enumerate() {
             // Root frame at the body link's centre of mass; other links at their own frames.
             let offset = if i == 0 { root_com } else { Vec3::zeros() };
             let frame = body_pose * start_poses[i] * nalgebra::Translation3::from(offset);
             let com = link.com_m - offset;
             let inertia = &link.inertia_kg_m2;
-            inertials.push((link.mass_kg, com, *inertia));
             let props = MassProperties::with_inertia_matrix(
                 v3(&com),
                 link.mass_kg,
@@ -461,7 +456,6 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             world,
             multibody,
             bodies,
-            inertials,
             driven,
             subtrees,
             root_com,
@@ -539,26 +533,20 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
     /// Composite spatial inertia of the whole multibody in its current configuration,
     /// about the body origin, in body axes (6x6, ordered linear then angular).
     fn composite_inertia(&self, x: &Vec3, q: &UnitQuaternion<f64>) -> Matrix6<f64> {
+        let to_body =
+            nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(*x), *q).inverse();
+        let rb = self
+            .robot
+            .composite((0..self.bodies.len()).map(|i| to_body * self.link_frame(i)));
+        let first = skew(&(rb.com_m * rb.mass_kg));
         let mut h = Matrix6::zeros();
-        let r_t = q.inverse();
-        for (handle, (m, com, i_local)) in self.bodies.iter().zip(&self.inertials) {
-            let m = *m;
-            let p = self.world.bodies[*handle].position();
-            let link_q = unrot(p.rotation);
-            let c = r_t * (na(p.translation) + link_q * com - x);
-            let to_body = (r_t * link_q).to_rotation_matrix();
-            let i_body = to_body.matrix() * i_local * to_body.matrix().transpose();
-            let s = skew(&c);
-            let blocks = [
-                (0, 0, Matrix3::identity() * m),
-                (0, 3, -s * m),
-                (3, 0, s * m),
-                (3, 3, i_body - s * s * m),
-            ];
-            for (r, k, b) in blocks {
-                let mut view = h.fixed_view_mut::<3, 3>(r, k);
-                view += b;
-            }
+        for (r, k, b) in [
+            (0, 0, Matrix3::identity() * rb.mass_kg),
+            (0, 3, -first),
+            (3, 0, first),
+            (3, 3, rb.inertia_kg_m2),
+        ] {
+            h.fixed_view_mut::<3, 3>(r, k).copy_from(&b);
         }
         h
     }
@@ -677,15 +665,14 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             let anchor = parent * nalgebra::Point3::from(joint.origin.translation.vector);
             let axis = parent.rotation * (joint.origin.rotation * joint.axis.into_inner());
             for &i in &self.subtrees[j] {
-                let (m, com, inertia) = &self.inertials[i];
-                let frame = &self.world.bodies[self.bodies[i]].position();
-                let link_q = unrot(frame.rotation);
-                let c = na(frame.translation) + link_q * com;
+                let link = &self.robot.links()[i];
+                let frame = self.link_frame(i);
+                let c = (frame * nalgebra::Point3::from(link.com_m)).coords;
                 let dv = axis.cross(&(c - anchor.coords)) * change;
-                let r = link_q.to_rotation_matrix();
-                let i_world = r.matrix() * inertia * r.matrix().transpose();
-                jump_lin += dv * *m;
-                jump_ang += i_world * axis * change + (c - x0).cross(&(dv * *m));
+                let r = frame.rotation.to_rotation_matrix();
+                let i_world = r.matrix() * link.inertia_kg_m2 * r.matrix().transpose();
+                jump_lin += dv * link.mass_kg;
+                jump_ang += i_world * axis * change + (c - x0).cross(&(dv * link.mass_kg));
             }
         }
         // 3. Rapier moves the rigid multibody.

@@ -90,24 +90,28 @@ impl Robot {
         let mut unsupported = Vec::new();
         for (link, pose) in self.links.iter().zip(&poses) {
             let mut area: f64 = 0.0;
-            for (origin, geom) in &link.collision {
+            let mut shapes = 0;
+            for (origin, shape) in link.collision_shapes() {
+                shapes += 1;
                 // Local volume, centroid (in the shape's own frame) and planform area.
-                let (props, local_area) = match *geom {
-                    urdf_rs::Geometry::Box { size } => {
-                        let [a, b, c] = size.0;
-                        let mut dims = [a.abs(), b.abs(), c.abs()];
+                let (props, local_area) = match shape {
+                    CollisionShape::Box { half_extents_m: h } => {
+                        let mut dims = [2.0 * h.x, 2.0 * h.y, 2.0 * h.z];
                         dims.sort_by(f64::total_cmp);
-                        let s = Cuboid::new(PVec::new(a / 2.0, b / 2.0, c / 2.0));
+                        let s = Cuboid::new(PVec::new(h.x, h.y, h.z));
                         (s.mass_properties(1.0), dims[1] * dims[2])
                     }
-                    urdf_rs::Geometry::Sphere { radius } => {
+                    CollisionShape::Sphere { radius_m: radius } => {
                         let s = Ball::new(radius);
                         (
                             s.mass_properties(1.0),
                             std::f64::consts::PI * radius * radius,
                         )
                     }
-                    urdf_rs::Geometry::Cylinder { radius, length } => {
+                    CollisionShape::Cylinder {
+                        radius_m: radius,
+                        length_m: length,
+                    } => {
                         // parry's cylinder axis is y, URDF's is z; volume and centroid
                         // (at the origin) do not depend on the axis.
                         let s = Cylinder::new(length / 2.0, radius);
@@ -116,16 +120,15 @@ impl Robot {
                             (2.0 * radius * length).max(std::f64::consts::PI * radius * radius),
                         )
                     }
-                    urdf_rs::Geometry::Capsule { radius, length } => {
+                    CollisionShape::Capsule {
+                        radius_m: radius,
+                        length_m: length,
+                    } => {
                         let s = Capsule::new_z(length / 2.0, radius);
                         (
                             s.mass_properties(1.0),
                             2.0 * radius * length + std::f64::consts::PI * radius * radius,
                         )
-                    }
-                    urdf_rs::Geometry::Mesh { .. } => {
-                        unsupported.push(link.name.clone());
-                        continue;
                     }
                 };
                 let v = props.mass();
@@ -134,6 +137,10 @@ impl Robot {
                 volume += v;
                 first += v * c.coords;
                 area = area.max(local_area);
+            }
+            // Meshes are the shapes `collision_shapes` leaves out.
+            for _ in shapes..link.collision.len() {
+                unsupported.push(link.name.clone());
             }
             if !link.collision.is_empty() {
                 areas.push((link.name.clone(), area));

@@ -535,11 +535,18 @@ impl Robot {
     /// by the parallel-axis theorem over every link.
     #[must_use]
     pub fn rigid_body(&self) -> RigidBody {
-        let poses = self.link_poses(&[]);
+        self.composite(self.link_poses(&[]))
+    }
+
+    /// Composite mass, centre of mass and inertia about the origin of the frame in which
+    /// `poses` (one per link, indexed by `LinkId`) place the link frames, by the
+    /// parallel-axis theorem. Allocation-free.
+    #[must_use]
+    pub fn composite(&self, poses: impl IntoIterator<Item = Isometry3<f64>>) -> RigidBody {
         let mut mass = 0.0;
         let mut first = Vec3::zeros();
         let mut inertia = Mat3::zeros();
-        for (link, pose) in self.links.iter().zip(&poses) {
+        for (link, pose) in self.links.iter().zip(poses) {
             let r: Rotation3<f64> = pose.rotation.to_rotation_matrix();
             let c = pose * nalgebra::Point3::from(link.com_m);
             let c = c.coords;
