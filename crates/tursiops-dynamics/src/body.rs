@@ -136,6 +136,9 @@ impl BodyDynamics {
     #[inline]
     #[must_use]
     pub fn accelerations(&self, v: &Vec3, w: &Vec3, wrench: &Wrench) -> (Vec3, Vec3) {
+        if self.options.planar {
+            return self.planar_accelerations(v, w, wrench);
+        }
         let (p, h) = self.momentum(v, w);
         let dp = p.cross(w) + wrench.force;
         let mut dh = h.cross(w) + wrench.torque;
@@ -143,16 +146,29 @@ impl BodyDynamics {
             dh += p.cross(v);
         }
         let rhs = Vector6::new(dp.x, dp.y, dp.z, dh.x, dh.y, dh.z);
-        if self.options.planar {
-            let r = nalgebra::Vector3::new(rhs[0], rhs[1], rhs[5]);
-            let a = self.planar_inverse * r;
-            (Vec3::new(a[0], a[1], 0.0), Vec3::new(0.0, 0.0, a[2]))
-        } else {
-            let a = self.inverse * rhs;
-            (
-                a.fixed_rows::<3>(0).into_owned(),
-                a.fixed_rows::<3>(3).into_owned(),
-            )
+        let a = self.inverse * rhs;
+        (
+            a.fixed_rows::<3>(0).into_owned(),
+            a.fixed_rows::<3>(3).into_owned(),
+        )
+    }
+
+    /// The planar equations (the paper's eq. 50): surge, sway and yaw with heave, roll and
+    /// pitch rates zero, as the integrators hold them. The same Kirchhoff equations as the
+    /// 6-DOF case with those terms dropped: `dp_x = p_y r + X`, `dp_y = -p_x r + Y`,
+    /// `dh_z = (p_x v - p_y u) + N` (the Munk moment), solved with the (u, v, r) block.
+    #[inline]
+    fn planar_accelerations(&self, v: &Vec3, w: &Vec3, wrench: &Wrench) -> (Vec3, Vec3) {
+        let m = &self.mass;
+        let (u, sway, r) = (v.x, v.y, w.z);
+        let px = m[(0, 0)] * u + m[(0, 1)] * sway + m[(0, 5)] * r;
+        let py = m[(1, 0)] * u + m[(1, 1)] * sway + m[(1, 5)] * r;
+        let mut dhz = wrench.torque.z;
+        if self.options.munk_moment {
+            dhz += px * sway - py * u;
         }
+        let rhs = nalgebra::Vector3::new(py * r + wrench.force.x, -px * r + wrench.force.y, dhz);
+        let a = self.planar_inverse * rhs;
+        (Vec3::new(a[0], a[1], 0.0), Vec3::new(0.0, 0.0, a[2]))
     }
 }

@@ -148,6 +148,14 @@ const NAMES: [&str; 13] = [
 /// # Errors
 /// [`DynamicsError::Diverged`] naming the time, the variable and its value.
 pub fn check_divergence(t: f64, y: &StateVector) -> Result<(), DynamicsError> {
+    // Fast path, once per step: NaN fails every comparison, so one pass of `<=` finds
+    // both a non-finite entry and a runaway one; the loop below names it.
+    let ok = y.iter().take(7).all(|v| v.abs() < f64::INFINITY)
+        && y.iter().skip(7).take(3).all(|v| v.abs() <= MAX_SPEED_M_S)
+        && y.iter().skip(10).all(|v| v.abs() <= MAX_RATE_RAD_S);
+    if ok {
+        return Ok(());
+    }
     for (i, v) in y.iter().enumerate() {
         let bound = match i {
             7..=9 => MAX_SPEED_M_S,

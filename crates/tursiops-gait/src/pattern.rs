@@ -277,7 +277,16 @@ pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64) {
 /// Time since the last reversal of `sin(phase)`'s rate (its extrema at pi/2 + k pi).
 #[inline]
 pub(crate) fn stroke_time(phase: f64, omega: f64) -> f64 {
-    (phase - FRAC_PI_2).rem_euclid(PI) / omega
+    // (phase - pi/2) mod pi by floor: `rem_euclid` goes through a bit-serial software
+    // fmod, a third of a gait sample; this differs from it by rounding only.
+    let x = phase - FRAC_PI_2;
+    let mut r = x - PI * (x * (1.0 / PI)).floor();
+    if r < 0.0 {
+        r += PI;
+    } else if r >= PI {
+        r -= PI;
+    }
+    r / omega
 }
 
 #[inline]
@@ -292,15 +301,19 @@ fn oscillation(
 ) -> JointMotion {
     let omega = TAU * freq;
     let phase = omega * t + phase0;
+    if amplitude == 0.0 {
+        // A held joint (an outer fin at amplitude ratio 0, say): no sine to evaluate.
+        return JointMotion {
+            angle_rad: s * bias,
+            rate_rad_s: ds * bias,
+            stroke_time_s: f64::INFINITY,
+        };
+    }
     let (sin, cos) = phase.sin_cos();
     JointMotion {
         angle_rad: s * (amplitude * sin + bias),
         rate_rad_s: ds * (amplitude * sin + bias) + s * amplitude * omega * cos,
-        stroke_time_s: if amplitude > 0.0 {
-            stroke_time(phase, omega)
-        } else {
-            f64::INFINITY
-        },
+        stroke_time_s: stroke_time(phase, omega),
     }
 }
 
@@ -565,5 +578,29 @@ impl JointTrajectory for PatternGait {
 
     fn period_s(&self) -> f64 {
         self.period_s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The floor-based stroke clock agrees with the Euclidean remainder it replaced, for
+    /// phases over long runs and of either sign, and stays in `[0, pi / omega)`.
+    #[test]
+    fn stroke_time_matches_the_euclidean_remainder() {
+        let omega = TAU * 1.3;
+        let mut phase = -50.0;
+        while phase < 5000.0 {
+            let got = stroke_time(phase, omega);
+            let want = (phase - FRAC_PI_2).rem_euclid(PI) / omega;
+            assert!((0.0..PI / omega).contains(&got), "{phase}: {got}");
+            // Away from the wrap-around the two agree to rounding.
+            let wrap = want.min(PI / omega - want);
+            if wrap > 1e-9 {
+                assert!((got - want).abs() < 1e-12, "{phase}: {got} vs {want}");
+            }
+            phase += 0.377;
+        }
     }
 }

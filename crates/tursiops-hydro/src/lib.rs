@@ -36,7 +36,7 @@ pub use model::{BodyState, Composite, ForceInput, ForceModel, Wrench};
 pub use munk::MunkRelief;
 pub use quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime, drag_coefficient,
-    wagner_factor,
+    pow_three_fifths, wagner_factor,
 };
 pub use resistive::Resistive;
 pub use spec::{ComponentSpec, ModelSpec};

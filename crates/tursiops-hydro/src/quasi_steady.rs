@@ -115,16 +115,79 @@ impl Default for QuasiSteady {
 
 /// The empirical drag law of eqs. 9, 23, 28 and 32, `C_D = 15.4 Re^-0.4`, `Re = l V / nu`,
 /// folded into the drag magnitude so that it is finite everywhere:
-/// returns `1/2 rho C_D |V|^2 S / |V| = 1/2 rho S 15.4 (l/nu)^-0.4 |V|^0.6`, the factor that
-/// multiplies `-V` to give the drag vector. It is exactly 0 at `|V| = 0` (the force tends
-/// to zero while `C_D` diverges).
+/// returns `1/2 rho C_D |V|^2 S / |V| = 1/2 rho S 15.4 Re^-0.4 |V| = 1/2 rho S 15.4 (nu/l) Re^0.6`,
+/// the factor that multiplies `-V` to give the drag vector. It is exactly 0 at `|V| = 0`
+/// (the force tends to zero while `C_D` diverges).
+///
+/// ```
+/// use tursiops_hydro::drag_coefficient;
+/// // The caudal fin: S = 0.0184 m^2, l = 0.085 m, in water at 1 m/s.
+/// let k = drag_coefficient(1000.0, 0.0184, 0.085, 1.0e-6, 1.0);
+/// let re: f64 = 0.085 * 1.0 / 1.0e-6;
+/// let c_d = 15.4 * re.powf(-0.4);
+/// assert!((k - 0.5 * 1000.0 * c_d * 0.0184).abs() < 1e-12 * k);
+/// assert_eq!(drag_coefficient(1000.0, 0.0184, 0.085, 1.0e-6, 0.0), 0.0);
+/// ```
 #[inline]
 #[must_use]
 pub fn drag_coefficient(rho: f64, area: f64, length: f64, nu: f64, speed: f64) -> f64 {
     if speed <= 0.0 {
         return 0.0;
     }
-    0.5 * rho * area * 15.4 * (length * speed / nu).powf(-0.4) * speed
+    0.5 * rho * area * 15.4 * (nu / length) * pow_three_fifths(length * speed / nu)
+}
+
+/// `x^0.6` for `x >= 0`, the exponent of the drag law, within 4 ulp of `x.powf(0.6)` and
+/// several times cheaper: it inlines, so the drag of every element evaluates side by
+/// side, and it has no branch on the common path (the libm `pow` call was 30% of an RK4
+/// step).
+///
+/// With `x = m 2^e`, `m` in `[1, 2)`: `x^0.6 = m^0.6 2^(3e/5)`. `m^0.6` comes from a
+/// degree-5 Chebyshev fit on `[1, 2)` (relative error 1.3e-6), refined by one Halley step
+/// for `y^5 = m^3` (error cubed, below 1e-17 before rounding);
+/// `2^(3e/5) = 2^q 2^(r/5)` with `3e = 5q + r` and the five `2^(r/5)` tabulated. Zero,
+/// subnormal, infinite, NaN and negative arguments go to `powf`.
+#[inline]
+#[must_use]
+pub fn pow_three_fifths(x: f64) -> f64 {
+    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
+        return x.powf(0.6);
+    }
+    // Chebyshev fit of m^0.6 on [1, 2] (mpmath chebyfit, 40 digits), highest power first.
+    const P: [f64; 6] = [
+        0.004_231_688_200_829_546_5,
+        -0.040_965_126_058_980_8,
+        0.171_702_522_493_944_22,
+        -0.430_401_169_167_072_94,
+        1.088_296_402_968_893_5,
+        0.207_137_062_610_491_5,
+    ];
+    // 2^(r/5), r = 0..4.
+    const FIFTHS: [f64; 5] = [
+        1.0,
+        1.148_698_354_997_035,
+        1.319_507_910_772_894_2,
+        1.515_716_566_510_398,
+        1.741_101_126_592_248_2,
+    ];
+    let bits = x.to_bits();
+    let biased = (bits >> 52) & 0x7ff; // e + 1023, in 1..=2046 for normal x
+    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    let mut y = P[0];
+    for c in &P[1..] {
+        y = y * m + c;
+    }
+    // Halley's step for y^5 = a: y (2 y^5 + 3 a) / (3 y^5 + 2 a).
+    let a = m * m * m;
+    let y2 = y * y;
+    let y5 = y2 * y2 * y;
+    let y = y * ((2.0 * y5 + 3.0 * a) / (3.0 * y5 + 2.0 * a));
+    // 3e = 5q + r with t = 3e + 3070 = 3 biased + 1 >= 4 (unsigned division by a
+    // constant); the biased exponent of 2^q is q + 1023 = t / 5 + 409, in 410..=1637.
+    let t = 3 * biased + 1;
+    let (q_biased, r) = (t / 5 + 409, t % 5);
+    let scale = f64::from_bits(q_biased << 52);
+    y * FIFTHS[r as usize] * scale
 }
 
 /// The Wagner-type growth of lift after a stroke starts, eq. 20:
@@ -172,14 +235,17 @@ impl QuasiSteady {
         let mut induced = Vec3::zeros();
         if u2 > 0.0 {
             let u = u2.sqrt();
-            let uhat = inflow / u;
+            // Reciprocals once; vectors are scaled by multiplication (a division per
+            // component is several times dearer).
+            let inv_u = 1.0 / u;
+            let uhat = inflow * inv_u;
             let cos_nv = k.normal.dot(&uhat);
             // Angle of attack, eq. 7/21: alpha = |pi/2 - <n, V>|, so sin(alpha) = |cos<n,V>|.
             let sin_a = cos_nv.abs().min(1.0);
             let perp = k.normal - uhat * cos_nv;
-            let pn = perp.norm();
-            if pn > 1e-12 {
-                let dir = -cos_nv.signum() * perp / pn;
+            let pn2 = perp.norm_squared();
+            if pn2 > 1e-24 {
+                let pn = pn2.sqrt();
                 let wagner = if surface.role == SurfaceRole::Pectoral {
                     match self.wagner_time {
                         WagnerTime::Semichords => {
@@ -193,25 +259,25 @@ impl QuasiSteady {
                 };
                 let ar = surface.aspect_ratio;
                 let tau = std::f64::consts::TAU;
-                let magnitude = match self.lift_law {
-                    LiftLaw::ThinWing => {
-                        0.5 * rho * s * u2 * tau * sin_a * ar / (ar + 2.0) * wagner
-                    }
-                    LiftLaw::FlatPlate => 0.5 * rho * s * u2 * tau * sin_a * pn * wagner,
+                let q = 0.5 * rho * s * u2;
+                // Lift coefficient C_L (eqs. 5, 18, 20 as decided in docs/MODEL.md).
+                let cl = match self.lift_law {
+                    LiftLaw::ThinWing => tau * sin_a * ar / (ar + 2.0) * wagner,
+                    LiftLaw::FlatPlate => tau * sin_a * pn * wagner,
                     LiftLaw::PaperEq5 => {
                         if surface.role == SurfaceRole::Caudal {
-                            tau * rho * surface.chord_m * ar * s * u2 * sin_a
+                            // eq. 5 literally, 2 pi rho C_l L_t S V^2 sin(alpha), over q.
+                            2.0 * tau * surface.chord_m * ar * sin_a
                         } else {
-                            0.5 * rho * s * u2 * tau * sin_a * wagner
+                            tau * sin_a * wagner
                         }
                     }
                 };
-                lift = magnitude * dir;
+                // Along -sgn(cos<n,V>) perp / |perp|.
+                lift = perp * (-cos_nv.signum() * q * cl / pn);
                 if self.induced_drag_efficiency > 0.0 {
-                    let q = 0.5 * rho * s * u2;
-                    let cl = magnitude / q;
                     let cdi = cl * cl / (std::f64::consts::PI * ar * self.induced_drag_efficiency);
-                    induced = -q * cdi * uhat;
+                    induced = uhat * (-q * cdi);
                 }
             }
         }
@@ -240,9 +306,15 @@ impl QuasiSteady {
     }
 
     /// Evaluates every component and hands it to `sink`; generic so that the total is
-    /// summed without dynamic dispatch.
+    /// summed without dynamic dispatch. With `SPLIT` false (the total only) each fin's
+    /// forces are summed before their moment is taken, one `r x F` per fin instead of
+    /// three.
     #[inline]
-    fn evaluate(&self, input: &ForceInput<'_>, sink: &mut impl FnMut(&'static str, Wrench)) {
+    fn evaluate<const SPLIT: bool>(
+        &self,
+        input: &ForceInput<'_>,
+        sink: &mut impl FnMut(&'static str, Wrench),
+    ) {
         let robot = input.robot;
         let rho = robot.fluid.density_kg_m3;
         let nu = robot.fluid.kinematic_viscosity_m2_s;
@@ -251,6 +323,10 @@ impl QuasiSteady {
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
             let f = self.fin(surface, k, v, rho, nu);
             let r = k.position_m;
+            if !SPLIT {
+                sink("", Wrench::at_point(f.lift + f.drag + f.pressure, r));
+                continue;
+            }
             let (lift, drag, pressure) = labels(surface);
             sink(lift, Wrench::at_point(f.lift, r));
             sink(drag, Wrench::at_point(f.drag, r));
@@ -316,12 +392,12 @@ impl ForceModel for QuasiSteady {
     #[inline]
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
         let mut total = Wrench::zero();
-        self.evaluate(input, &mut |_, w| total += w);
+        self.evaluate::<false>(input, &mut |_, w| total += w);
         total
     }
 
     fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
-        self.evaluate(input, &mut |name, w| sink(name, w));
+        self.evaluate::<true>(input, &mut |name, w| sink(name, w));
     }
 
     fn name(&self) -> &str {

@@ -104,7 +104,13 @@ impl Resistive {
         let robot = input.robot;
         let rho = robot.fluid.density_kg_m3;
         let body = input.body;
+        // Fins with both coefficients zero (a model that keeps the resistive theory for
+        // the head or body only) contribute nothing: skip them.
+        let fins = self.fin_normal != 0.0 || self.fin_tangential != 0.0;
         for (surface, k) in robot.surfaces.iter().zip(&input.kinematics.surfaces) {
+            if !fins {
+                break;
+            }
             if surface.role == SurfaceRole::Caudal && !self.include_caudal {
                 continue;
             }

@@ -95,6 +95,10 @@ impl Default for ElementKinematics {
 #[derive(Clone, Copy, Debug)]
 struct LinkFrame {
     rot: Matrix3<f64>,
+    /// `R_p R_origin`: the joint frame's orientation, which depends on the parent only.
+    r_joint: Matrix3<f64>,
+    /// The joint axis in the body frame, `R_p R_origin axis` (parent only).
+    axis: Vec3,
     origin: Vec3,
     omega: Vec3,
     vel: Vec3,
@@ -109,6 +113,8 @@ impl Default for LinkFrame {
     fn default() -> Self {
         LinkFrame {
             rot: Matrix3::identity(),
+            r_joint: Matrix3::identity(),
+            axis: Vec3::zeros(),
             origin: Vec3::zeros(),
             omega: Vec3::zeros(),
             vel: Vec3::zeros(),
@@ -123,7 +129,6 @@ impl Default for LinkFrame {
 /// changes.
 #[derive(Clone, Copy, Debug)]
 struct JointData {
-    child: usize,
     parent: usize,
     joint: usize,
     origin_rot: Matrix3<f64>,
@@ -172,14 +177,12 @@ impl Kinematics {
         let slots = robot
             .links()
             .iter()
-            .enumerate()
-            .map(|(i, link)| {
+            .map(|link| {
                 let Some(jid) = link.parent_joint else {
                     return (None, LinkFrame::default());
                 };
                 let j = &robot.joints()[jid.0];
                 let jd = JointData {
-                    child: i,
                     parent: j.parent.0,
                     joint: jid.0,
                     origin_rot: *j.origin.rotation.to_rotation_matrix().matrix(),
@@ -209,37 +212,38 @@ impl Kinematics {
         root.changed = root.motion.is_none(); // the root frame never moves: first time only
         root.motion = Some(JointMotion::default());
         for i in 1..self.slots.len() {
-            let Some(jd) = self.slots[i].0 else { continue };
+            // Links are stored parents first, so the parent's frame (already updated in
+            // this pass) is in `done` and the child's is `rest[0]`; both are borrowed,
+            // not copied.
+            let (done, rest) = self.slots.split_at_mut(i);
+            let (Some(jd), child) = &mut rest[0] else {
+                continue;
+            };
             let m = motions.get(jd.joint).copied().unwrap_or_default();
-            let p = self.slots[jd.parent].1;
-            if !p.changed && self.slots[jd.child].1.motion == Some(m) {
-                self.slots[jd.child].1.changed = false;
+            let p = &done[jd.parent].1;
+            if !p.changed && child.motion == Some(m) {
+                child.changed = false;
                 continue;
             }
-            let r_joint = p.rot * jd.origin_rot;
-            let axis = r_joint * jd.axis;
-            let rot = r_joint * rotation(&jd.axis, m.angle_rad);
-            let origin = p.origin + p.rot * jd.origin_t;
-            let (omega, rate) = if jd.movable {
-                (p.omega + axis * m.rate_rad_s, m.rate_rad_s)
-            } else {
-                (p.omega, 0.0)
-            };
-            let vel = p.vel + p.omega.cross(&(origin - p.origin));
+            if p.changed || child.motion.is_none() {
+                // What the parent alone fixes: the joint frame, its axis, the link origin
+                // (on the joint) and that origin's velocity.
+                child.r_joint = p.rot * jd.origin_rot;
+                child.axis = child.r_joint * jd.axis;
+                child.origin = p.origin + p.rot * jd.origin_t;
+                child.vel = p.vel + p.omega.cross(&(child.origin - p.origin));
+            }
+            child.rot = child.r_joint * rotation(&jd.axis, m.angle_rad);
+            let rate = if jd.movable { m.rate_rad_s } else { 0.0 };
+            child.omega = p.omega + child.axis * rate;
             let own_stroke = if rate != 0.0 {
                 m.stroke_time_s
             } else {
                 f64::INFINITY
             };
-            self.slots[jd.child].1 = LinkFrame {
-                rot,
-                origin,
-                omega,
-                vel,
-                stroke: own_stroke.min(p.stroke),
-                motion: Some(m),
-                changed: true,
-            };
+            child.stroke = own_stroke.min(p.stroke);
+            child.motion = Some(m);
+            child.changed = true;
         }
         for (out, s) in self.surfaces.iter_mut().zip(&robot.surfaces) {
             let f = &self.slots[s.link.0].1;
