@@ -1,4 +1,4 @@
-use nalgebra::Quaternion;
+use nalgebra::{Quaternion, UnitQuaternion};
 use tursiops_hydro::{BodyState, ForceInput, ForceModel, Wrench};
 use tursiops_robot::{JointMotion, JointTrajectory, Kinematics, Robot, Vec3};
 
@@ -55,6 +55,11 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
     /// `t + dt` is the next step's first (equal to a few ulps, the rounding of
     /// `t0 + n dt` against `t + dt`; the angles then differ by less than 1e-15 rad).
     pub fn wrench(&mut self, t: f64, state: &State) -> Wrench {
+        self.wrench_at(t, state, state.attitude())
+    }
+
+    #[inline]
+    fn wrench_at(&mut self, t: f64, state: &State, attitude: UnitQuaternion<f64>) -> Wrench {
         if (t - self.kinematics_time_s).abs() > 4.0 * f64::EPSILON * t.abs().max(1.0)
             || self.kinematics_time_s.is_nan()
         {
@@ -65,7 +70,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
         let body = BodyState {
             linear_velocity_m_s: state.linear_velocity(),
             angular_velocity_rad_s: state.angular_velocity(),
-            attitude: state.attitude(),
+            attitude,
         };
         self.model.wrench(&ForceInput {
             robot: self.robot,
@@ -86,8 +91,9 @@ impl<M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> OdeSystem for Simulato
     #[inline]
     fn derivative(&mut self, t: f64, y: &StateVector) -> StateVector {
         let state = State(*y);
-        let wrench = self.wrench(t, &state);
-        kirchhoff_derivative(&self.dynamics, &state, &wrench)
+        let attitude = state.attitude();
+        let wrench = self.wrench_at(t, &state, attitude);
+        derivative_at(&self.dynamics, &state, attitude, &wrench)
     }
 
     fn planar(&self) -> bool {
@@ -104,12 +110,22 @@ pub fn kirchhoff_derivative(
     state: &State,
     wrench: &Wrench,
 ) -> StateVector {
+    derivative_at(dynamics, state, state.attitude(), wrench)
+}
+
+/// [`kirchhoff_derivative`] with the normalised attitude already at hand.
+#[inline]
+fn derivative_at(
+    dynamics: &BodyDynamics,
+    state: &State,
+    att: UnitQuaternion<f64>,
+    wrench: &Wrench,
+) -> StateVector {
     let y = &state.0;
     let v = state.linear_velocity();
     let w = state.angular_velocity();
     let q = Quaternion::new(y[3], y[4], y[5], y[6]);
     let (dv, dw) = dynamics.accelerations(&v, &w, wrench);
-    let att = state.attitude();
     let dx: Vec3 = att * v;
     let dq = q * Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
     let mut d = StateVector::zeros();

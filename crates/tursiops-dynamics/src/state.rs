@@ -56,7 +56,15 @@ impl State {
     #[inline]
     #[must_use]
     pub fn attitude(&self) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_quaternion(Quaternion::new(self.0[3], self.0[4], self.0[5], self.0[6]))
+        let q = Quaternion::new(self.0[3], self.0[4], self.0[5], self.0[6]);
+        // One reciprocal and four products rather than four divisions (this runs in every
+        // stage of every step).
+        let n = q.norm();
+        if n > 0.0 {
+            UnitQuaternion::new_unchecked(q * (1.0 / n))
+        } else {
+            UnitQuaternion::from_quaternion(q)
+        }
     }
 
     /// Body-frame linear velocity, m/s.

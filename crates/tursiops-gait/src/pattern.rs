@@ -289,8 +289,10 @@ pub(crate) fn stroke_time(phase: f64, omega: f64) -> f64 {
     r / omega
 }
 
+/// The motion of a joint following `s(t) (A sin(2 pi f t + phi_0) + b)` with the ramp
+/// `(s, ds/dt)`.
 #[inline]
-fn oscillation(
+pub(crate) fn oscillation(
     t: f64,
     s: f64,
     ds: f64,

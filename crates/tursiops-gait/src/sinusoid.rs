@@ -1,12 +1,10 @@
 //! A generic sinusoidal gait for any robot: each named joint follows
 //! `ramp(t) (A sin(2 pi f t + phi) + b)`.
 
-use std::f64::consts::TAU;
-
 use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
 
 use crate::error::GaitError;
-use crate::pattern::{check_limits, common_period_s, ramp, stroke_time};
+use crate::pattern::{check_limits, common_period_s, oscillation, ramp};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Oscillator {
@@ -149,20 +147,16 @@ impl JointTrajectory for SinusoidalGait {
         }
         let (s, ds) = ramp(t, self.ramp_s);
         for o in &self.oscillators {
-            let omega = TAU * o.frequency_hz;
-            let phase = omega * t + o.phase_rad;
-            let (sin, cos) = phase.sin_cos();
             if let Some(slot) = out.get_mut(o.joint.0) {
-                *slot = JointMotion {
-                    angle_rad: s * (o.amplitude_rad * sin + o.bias_rad),
-                    rate_rad_s: ds * (o.amplitude_rad * sin + o.bias_rad)
-                        + s * o.amplitude_rad * omega * cos,
-                    stroke_time_s: if o.amplitude_rad > 0.0 {
-                        stroke_time(phase, omega)
-                    } else {
-                        f64::INFINITY
-                    },
-                };
+                *slot = oscillation(
+                    t,
+                    s,
+                    ds,
+                    o.amplitude_rad,
+                    o.bias_rad,
+                    o.frequency_hz,
+                    o.phase_rad,
+                );
             }
         }
     }

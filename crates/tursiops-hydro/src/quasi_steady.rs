@@ -173,12 +173,15 @@ pub fn pow_three_fifths(x: f64) -> f64 {
     let bits = x.to_bits();
     let biased = (bits >> 52) & 0x7ff; // e + 1023, in 1..=2046 for normal x
     let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    let mut y = P[0];
-    for c in &P[1..] {
-        y = y * m + c;
-    }
+    // Estrin's scheme: three independent pairs, then two levels (a shorter dependency
+    // chain than Horner's five; the step is latency-bound here).
+    let m2 = m * m;
+    let y01 = P[0] * m + P[1];
+    let y23 = P[2] * m + P[3];
+    let y45 = P[4] * m + P[5];
+    let y = (y01 * m2 + y23) * m2 + y45;
     // Halley's step for y^5 = a: y (2 y^5 + 3 a) / (3 y^5 + 2 a).
-    let a = m * m * m;
+    let a = m2 * m;
     let y2 = y * y;
     let y5 = y2 * y2 * y;
     let y = y * ((2.0 * y5 + 3.0 * a) / (3.0 * y5 + 2.0 * a));
