@@ -493,89 +493,136 @@ impl PatternGait {
     }
 }
 
+/// What the pattern does to one joint.
+#[derive(Clone, Copy, Debug)]
+enum Drive {
+    /// `s(t) (A sin(2 pi f t + phi_0) + b)`.
+    Oscillate {
+        amplitude: f64,
+        bias: f64,
+        frequency_hz: f64,
+        phase_rad: f64,
+    },
+    /// `s(t) angle`: ramped to a held offset (the head).
+    Offset { angle: f64 },
+}
+
+impl PatternGait {
+    /// Every joint the pattern drives and how (at most five; `None` ids are unused
+    /// slots). Joints not listed stay at rest. Both [`JointTrajectory::sample`] and
+    /// [`JointTrajectory::constant_angle`] read this one list.
+    fn drives(&self) -> [(Option<JointId>, Drive); 5] {
+        let p = &self.params;
+        let f = p.pectoral_frequency_hz;
+        let ratio = p.outer_amplitude_ratio;
+        let osc = |amplitude: f64, bias: f64, phase_rad: f64| Drive::Oscillate {
+            amplitude,
+            bias,
+            frequency_hz: f,
+            phase_rad,
+        };
+        let unused = (None, Drive::Offset { angle: 0.0 });
+        let caudal = (
+            self.caudal,
+            Drive::Oscillate {
+                amplitude: p.caudal_amplitude_rad,
+                bias: self.caudal_bias,
+                frequency_hz: p.caudal_frequency_hz,
+                phase_rad: 0.0,
+            },
+        );
+        let head = if p.pattern.uses_head() {
+            (
+                self.head_yaw,
+                Drive::Offset {
+                    angle: self.mirror * p.head_offset_rad,
+                },
+            )
+        } else {
+            unused
+        };
+        let fins = match p.pattern {
+            Pattern::Flapping | Pattern::HeadAndFins => [
+                (self.flap[0], osc(p.flap_amplitude_rad, 0.0, 0.0)),
+                (
+                    self.flap[1],
+                    osc(ratio * p.flap_amplitude_rad, 0.0, -p.pectoral_phase_rad),
+                ),
+                if p.swing_bias_rad != 0.0 {
+                    (self.swing[0], osc(0.0, p.swing_bias_rad, 0.0))
+                } else {
+                    unused
+                },
+            ],
+            Pattern::Swinging => [
+                (
+                    self.swing[0],
+                    osc(p.swing_amplitude_rad, p.swing_bias_rad, 0.0),
+                ),
+                (
+                    self.swing[1],
+                    osc(ratio * p.swing_amplitude_rad, 0.0, -p.pectoral_phase_rad),
+                ),
+                unused,
+            ],
+            Pattern::Straight | Pattern::HeadOffset => [unused; 3],
+        };
+        [caudal, head, fins[0], fins[1], fins[2]]
+    }
+}
+
 impl JointTrajectory for PatternGait {
     #[inline]
     fn sample(&self, t: f64, out: &mut [JointMotion]) {
         for m in out.iter_mut() {
             *m = JointMotion::default();
         }
-        let p = &self.params;
-        let (s, ds) = ramp(t, p.ramp_s);
-        let mut set = |id: Option<JointId>, m: JointMotion| {
-            if let Some(slot) = id.and_then(|id| out.get_mut(id.0)) {
-                *slot = m;
-            }
-        };
-        set(
-            self.caudal,
-            oscillation(
-                t,
-                s,
-                ds,
-                p.caudal_amplitude_rad,
-                self.caudal_bias,
-                p.caudal_frequency_hz,
-                0.0,
-            ),
-        );
-        if p.pattern.uses_head() {
-            let h = self.mirror * p.head_offset_rad;
-            set(
-                self.head_yaw,
-                JointMotion {
-                    angle_rad: s * h,
-                    rate_rad_s: ds * h,
+        let (s, ds) = ramp(t, self.params.ramp_s);
+        for (id, drive) in self.drives() {
+            let Some(slot) = id.and_then(|id| out.get_mut(id.0)) else {
+                continue;
+            };
+            *slot = match drive {
+                Drive::Oscillate {
+                    amplitude,
+                    bias,
+                    frequency_hz,
+                    phase_rad,
+                } => oscillation(t, s, ds, amplitude, bias, frequency_hz, phase_rad),
+                Drive::Offset { angle } => JointMotion {
+                    angle_rad: s * angle,
+                    rate_rad_s: ds * angle,
                     stroke_time_s: if ds != 0.0 { t } else { f64::INFINITY },
                 },
-            );
+            };
         }
-        let f = p.pectoral_frequency_hz;
-        let ratio = p.outer_amplitude_ratio;
-        match p.pattern {
-            Pattern::Flapping | Pattern::HeadAndFins => {
-                set(
-                    self.flap[0],
-                    oscillation(t, s, ds, p.flap_amplitude_rad, 0.0, f, 0.0),
-                );
-                set(
-                    self.flap[1],
-                    oscillation(
-                        t,
-                        s,
-                        ds,
-                        ratio * p.flap_amplitude_rad,
-                        0.0,
-                        f,
-                        -p.pectoral_phase_rad,
-                    ),
-                );
-                if p.swing_bias_rad != 0.0 {
-                    set(
-                        self.swing[0],
-                        oscillation(t, s, ds, 0.0, p.swing_bias_rad, f, 0.0),
-                    );
+    }
+
+    fn constant_angle(&self, joint: JointId) -> Option<f64> {
+        let ramped = self.params.ramp_s > 0.0;
+        let mut angle = Some(0.0);
+        for (id, drive) in self.drives() {
+            if id != Some(joint) {
+                continue;
+            }
+            // A ramp moves any nonzero offset; without one the offset is held from t = 0.
+            let held = match drive {
+                Drive::Oscillate {
+                    amplitude, bias, ..
+                } => {
+                    if amplitude != 0.0 {
+                        return None;
+                    }
+                    bias
                 }
+                Drive::Offset { angle } => angle,
+            };
+            if held != 0.0 && ramped {
+                return None;
             }
-            Pattern::Swinging => {
-                set(
-                    self.swing[0],
-                    oscillation(t, s, ds, p.swing_amplitude_rad, p.swing_bias_rad, f, 0.0),
-                );
-                set(
-                    self.swing[1],
-                    oscillation(
-                        t,
-                        s,
-                        ds,
-                        ratio * p.swing_amplitude_rad,
-                        0.0,
-                        f,
-                        -p.pectoral_phase_rad,
-                    ),
-                );
-            }
-            Pattern::Straight | Pattern::HeadOffset => {}
+            angle = Some(held);
         }
+        angle
     }
 
     fn period_s(&self) -> f64 {

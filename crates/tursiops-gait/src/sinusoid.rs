@@ -164,4 +164,16 @@ impl JointTrajectory for SinusoidalGait {
     fn period_s(&self) -> f64 {
         self.period_s
     }
+
+    fn constant_angle(&self, joint: JointId) -> Option<f64> {
+        let mut angle = Some(0.0);
+        for o in self.oscillators.iter().filter(|o| o.joint == joint) {
+            // Still only without amplitude, and with a ramp only at zero bias.
+            if o.amplitude_rad != 0.0 || (o.bias_rad != 0.0 && self.ramp_s > 0.0) {
+                return None;
+            }
+            angle = Some(o.bias_rad);
+        }
+        angle
+    }
 }

@@ -139,3 +139,53 @@ fn nan_and_negative_parameters_are_rejected() {
         assert!(PatternGait::new(&r, p).is_err());
     }
 }
+
+/// What a gait says it holds still is what it samples: for every pattern and both
+/// directions, a joint with a constant angle has that angle and zero rate at every time,
+/// and every joint that does move is reported as not constant.
+#[test]
+fn constant_angles_agree_with_the_sampled_motion() {
+    let r = Robot::dolphin().unwrap();
+    for pattern in [
+        Pattern::Straight,
+        Pattern::Flapping,
+        Pattern::Swinging,
+        Pattern::HeadOffset,
+        Pattern::HeadAndFins,
+    ] {
+        for (direction, ratio) in [(Direction::Left, 0.0), (Direction::Right, 0.4)] {
+            let g = PatternGait::new(
+                &r,
+                GaitParams {
+                    pattern,
+                    direction,
+                    outer_amplitude_ratio: ratio,
+                    head_offset_rad: 0.4,
+                    ..GaitParams::default()
+                },
+            )
+            .unwrap();
+            let mut held = 0;
+            for (j, joint) in r.joints().iter().enumerate() {
+                let id = r.joint_id(&joint.name).unwrap();
+                let constant = g.constant_angle(id);
+                let mut moved = false;
+                for k in 0..400 {
+                    let m = sample(&g, &r, k as f64 * 0.0173);
+                    if let Some(a) = constant {
+                        assert_eq!(m[j].angle_rad, a, "{pattern:?} {}", joint.name);
+                        assert_eq!(m[j].rate_rad_s, 0.0, "{pattern:?} {}", joint.name);
+                    }
+                    moved |= m[j].angle_rad != 0.0 || m[j].rate_rad_s != 0.0;
+                }
+                assert_eq!(constant.is_none(), moved, "{pattern:?} {}", joint.name);
+                held += usize::from(constant.is_some());
+            }
+            // The head pitch joint is never driven; a straight run holds all but the tail.
+            assert!(held >= 1, "{pattern:?}");
+            if pattern == Pattern::Straight {
+                assert_eq!(held, r.joints().len() - 1);
+            }
+        }
+    }
+}

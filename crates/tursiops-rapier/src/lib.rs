@@ -3,9 +3,12 @@
 //!
 //! Every link of the robot is a rapier rigid body with the URDF's mass and inertia; the
 //! links hang from the body link on rapier *multibody* joints (reduced coordinates), one
-//! per URDF joint, each driven to the gait's angle by a rigid position motor. The fins'
-//! and the head's inertia therefore react on the body, which the native integrators
-//! (one rigid body with the rest-pose composite inertia, as in the paper) leave out.
+//! per URDF joint, each a kinematic degree of freedom whose velocity is set every step so
+//! that it lands on the gait's angle. The fins' and the head's inertia therefore react on
+//! the body, which the native integrators (one rigid body with the rest-pose composite
+//! inertia, as in the paper) leave out. Links on fixed joints, or on joints the gait
+//! holds still ([`JointTrajectory::constant_angle`]), are merged into their parent's
+//! rigid body: a smaller multibody, the same motion.
 //!
 //! Rapier knows nothing of the fluid. This adapter adds it in two parts (details and the
 //! derivation in `docs/MODEL.md`, "The rapier backend"):
@@ -206,8 +209,13 @@ pub struct RapierSimulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Siz
     options: RapierOptions,
     world: PhysicsWorld,
     multibody: MultibodyIndex,
-    /// Rigid body of every link (indexed by `LinkId`).
+    /// Rigid body of every link (indexed by `LinkId`): its own, or its host's when it is
+    /// merged into its parent.
     bodies: Vec<RigidBodyHandle>,
+    /// The link whose rigid body carries each link (itself unless merged).
+    host: Vec<usize>,
+    /// Each link's frame in its host's frame (identity unless merged).
+    rel: Vec<nalgebra::Isometry3<f64>>,
     /// For every joint that moves: its multibody link and degree of freedom.
     driven: Vec<Option<Driven>>,
     /// For every joint: the links it carries (its subtree), indexed by `LinkId`.
@@ -261,25 +269,64 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         world.integration_parameters.num_solver_iterations = 1;
 
         let links = robot.links();
-        let root_com = links[0].com_m;
         let mut motions = vec![JointMotion::default(); robot.joints().len()];
         gait.sample(0.0, &mut motions);
         let angles: Vec<f64> = motions.iter().map(|m| m.angle_rad).collect();
         let start_poses = robot.link_poses(&angles);
+        // Links joined to their parent by a fixed joint, or by one the gait holds still
+        // for all time, ride on the parent's rigid body: `host[i]` is the link whose body
+        // carries link i, `rel[i]` link i's frame in the host's frame. Fewer bodies and
+        // degrees of freedom make rapier's mass matrix smaller (its assembly and
+        // factorisation were half of a step). A gait that holds every joint keeps them all.
+        let held = |j: usize| {
+            let joint = &robot.joints()[j];
+            match joint.kind {
+                JointKind::Fixed => Some(0.0),
+                _ => gait.constant_angle(tursiops_robot::JointId(j)),
+            }
+        };
+        let fuse = (0..robot.joints().len()).any(|j| held(j).is_none());
+        let mut host: Vec<usize> = (0..links.len()).collect();
+        let mut rel = vec![nalgebra::Isometry3::identity(); links.len()];
+        for (i, link) in links.iter().enumerate().skip(1) {
+            let Some(jid) = link.parent_joint else {
+                continue;
+            };
+            let joint = &robot.joints()[jid.0];
+            if let (true, Some(angle)) = (fuse, held(jid.0)) {
+                let p = joint.parent.0;
+                host[i] = host[p];
+                rel[i] =
+                    rel[p] * joint.origin * UnitQuaternion::from_axis_angle(&joint.axis, angle);
+            }
+        }
+        let group = |h: usize| {
+            let (host, rel) = (&host, &rel);
+            robot.composite_of(
+                (0..links.len())
+                    .filter(move |&k| host[k] == h)
+                    .map(move |k| (tursiops_robot::LinkId(k), rel[k])),
+            )
+        };
+        // The root body's frame sits at the centre of mass of what it carries, where
+        // rapier's root velocity is measured.
+        let root_com = group(0).com_m;
         let body_pose = nalgebra::Isometry3::from_parts(
             nalgebra::Translation3::from(start.position()),
             start.attitude(),
         );
-        let mut bodies = Vec::with_capacity(links.len());
-        for (i, link) in links.iter().enumerate() {
-            // Root frame at the body link's centre of mass; other links at their own frames.
-            let offset = if i == 0 { root_com } else { Vec3::zeros() };
-            let frame = body_pose * start_poses[i] * nalgebra::Translation3::from(offset);
-            let com = link.com_m - offset;
-            let inertia = &link.inertia_kg_m2;
+        let offset = |h: usize| if h == 0 { root_com } else { Vec3::zeros() };
+        let mut handles: Vec<Option<RigidBodyHandle>> = vec![None; links.len()];
+        for h in (0..links.len()).filter(|&k| host[k] == k) {
+            let frame = body_pose * start_poses[h] * nalgebra::Translation3::from(offset(h));
+            let g = group(h);
+            // Inertia about the group's centre of mass (parallel axis from the frame).
+            let c = g.com_m;
+            let inertia =
+                g.inertia_kg_m2 - g.mass_kg * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
             let props = MassProperties::with_inertia_matrix(
-                v3(&com),
-                link.mass_kg,
+                v3(&(c - offset(h))),
+                g.mass_kg,
                 rapier3d_f64::math::Matrix::from_cols(
                     v3(&inertia.column(0).into_owned()),
                     v3(&inertia.column(1).into_owned()),
@@ -291,7 +338,11 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
                 .additional_mass_properties(props)
                 .can_sleep(false)
                 .build();
-            let handle = world.insert_body(rb);
+            handles[h] = Some(world.insert_body(rb));
+        }
+        let bodies: Vec<RigidBodyHandle> =
+            (0..links.len()).filter_map(|i| handles[host[i]]).collect();
+        for (i, link) in links.iter().enumerate() {
             // Collision shapes matter only against tank walls.
             let shapes = link.collision_shapes().filter(|_| options.tank.is_some());
             for (shape_pose, shape) in shapes {
@@ -308,7 +359,8 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
                         ColliderBuilder::capsule_z(0.5 * length_m, radius_m)
                     }
                 };
-                let mut local = nalgebra::Translation3::from(-offset) * shape_pose;
+                let mut local =
+                    nalgebra::Translation3::from(-offset(host[i])) * rel[i] * shape_pose;
                 if matches!(shape, CollisionShape::Cylinder { .. }) {
                     local *= UnitQuaternion::from_axis_angle(
                         &Vec3::x_axis(),
@@ -321,26 +373,22 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
                     .friction(0.1)
                     .restitution(0.0)
                     .build();
-                world.insert_collider(collider, Some(handle));
+                world.insert_collider(collider, Some(bodies[i]));
             }
-            bodies.push(handle);
         }
 
         let mut driven = vec![None; robot.joints().len()];
         for (j, joint) in robot.joints().iter().enumerate() {
-            let parent_offset = if joint.parent.0 == 0 {
-                root_com
-            } else {
-                Vec3::zeros()
-            };
-            let child_offset = if joint.child.0 == 0 {
-                root_com
-            } else {
-                Vec3::zeros()
-            };
+            if host[joint.child.0] != joint.child.0 {
+                continue; // merged into its parent's body
+            }
+            let parent_host = host[joint.parent.0];
             let b = x_to(&joint.axis);
-            let frame1 = nalgebra::Translation3::from(-parent_offset) * joint.origin * b;
-            let frame2 = nalgebra::Translation3::from(-child_offset)
+            let frame1 = nalgebra::Translation3::from(-offset(parent_host))
+                * rel[joint.parent.0]
+                * joint.origin
+                * b;
+            let frame2 = nalgebra::Translation3::from(-offset(joint.child.0))
                 * nalgebra::Isometry3::from_parts(nalgebra::Translation3::identity(), b);
             let locked = match joint.kind {
                 JointKind::Fixed => JointAxesMask::all(),
@@ -399,6 +447,17 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         // only damping here.
         if let Some(mb) = world.multibody_joints.get_multibody_mut(multibody) {
             mb.damping_mut().fill(0.0);
+            // Rapier starts every joint at angle zero: move the driven ones to the gait's
+            // starting angles (else the first step would snap them there, with a kick).
+            let mut disp = vec![0.0; mb.ndofs()];
+            for (j, d) in driven.iter().enumerate() {
+                if let Some(d) = d {
+                    disp[d.dof] = motions[j].angle_rad;
+                }
+            }
+            mb.apply_displacements(&disp);
+            mb.forward_kinematics(&world.bodies, true);
+            mb.update_rigid_bodies(&mut world.bodies, false);
         }
 
         if let Some(tank) = options.tank {
@@ -456,6 +515,8 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             world,
             multibody,
             bodies,
+            host,
+            rel,
             driven,
             subtrees,
             root_com,
@@ -517,11 +578,12 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             nalgebra::Translation3::from(na(p.translation)),
             unrot(p.rotation),
         );
-        if i == 0 {
+        let host = if self.host[i] == 0 {
             iso * nalgebra::Translation3::from(-self.root_com)
         } else {
             iso
-        }
+        };
+        host * self.rel[i]
     }
 
     /// World pose of every link frame (indexed by `LinkId`).

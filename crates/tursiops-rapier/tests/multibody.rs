@@ -204,3 +204,99 @@ fn bad_options_are_refused_by_name() {
         .unwrap();
     assert!(e.to_string().contains("tank size y"), "{e}");
 }
+
+/// The caudal fin and the left flap swing; every other joint is held at zero (at 0.2 rad
+/// for the head yaw). `report` says whether the gait tells the backend so.
+struct Partial {
+    report: bool,
+    robot: Robot,
+}
+impl JointTrajectory for Partial {
+    fn sample(&self, t: f64, out: &mut [JointMotion]) {
+        out.fill(JointMotion::default());
+        for (name, amp, f) in [("caudal", 0.3, 1.0), ("pectoral_left_flap", 0.6, 1.5)] {
+            let j = self.robot.joint_id(name).unwrap().0;
+            let w = 2.0 * std::f64::consts::PI * f;
+            out[j] = JointMotion {
+                angle_rad: amp * (w * t).sin(),
+                rate_rad_s: amp * w * (w * t).cos(),
+                stroke_time_s: f64::INFINITY,
+            };
+        }
+        out[self.robot.joint_id("head_yaw").unwrap().0].angle_rad = HEAD;
+    }
+    fn period_s(&self) -> f64 {
+        2.0
+    }
+    fn constant_angle(&self, joint: tursiops_robot::JointId) -> Option<f64> {
+        let name = self.robot.joints()[joint.0].name.as_str();
+        match name {
+            _ if !self.report => None,
+            "caudal" | "pectoral_left_flap" => None,
+            "head_yaw" => Some(HEAD),
+            _ => Some(0.0),
+        }
+    }
+}
+
+/// Merging the links of held joints into their parents' rigid bodies (what the backend
+/// does when the gait reports them) changes only rapier's first-order discretisation (its
+/// per-body gyroscopic terms), not the motion: the same 6-DOF run under the paper model,
+/// with and without the report, differs by O(dt), halving when dt halves, and is below
+/// 1e-4 at dt = 1 ms. Also checks that a joint held away from zero from the start (the
+/// head at 0.2 rad, no ramp) starts there: a snap from rapier's zero would be O(1).
+#[test]
+fn merging_held_joints_leaves_the_motion_unchanged() {
+    let robot = Robot::dolphin().unwrap();
+    let model = tursiops_hydro::ModelSpec::paper()
+        .unwrap()
+        .build(&robot)
+        .unwrap();
+    let start = State::new(
+        Vec3::zeros(),
+        Default::default(),
+        Vec3::new(0.2, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 0.1),
+    );
+    let run = |report: bool, dt_s: f64| {
+        let gait = Partial {
+            report,
+            robot: robot.clone(),
+        };
+        let options = RapierOptions {
+            dt_s,
+            ..RapierOptions::default()
+        };
+        let mut sim = RapierSimulator::new(&robot, &model, &gait, options, &start).unwrap();
+        for _ in 0..(4.0 / dt_s).round() as usize {
+            sim.step().unwrap();
+        }
+        assert!(sim.state().position().norm() > 0.5, "it swam");
+        (sim.state(), sim.link_poses())
+    };
+    let gap = |dt: f64| {
+        let (merged, merged_links) = run(true, dt);
+        let (full, full_links) = run(false, dt);
+        let links = merged_links
+            .iter()
+            .zip(&full_links)
+            .map(|(a, b)| (a.translation.vector - b.translation.vector).norm())
+            .fold(0.0, f64::max);
+        ((merged.0 - full.0).abs().max(), links)
+    };
+    let (coarse, coarse_links) = gap(1e-3);
+    let (fine, fine_links) = gap(0.5e-3);
+    assert!(
+        coarse < 1e-4 && coarse_links < 1e-4,
+        "{coarse:e}, {coarse_links:e}"
+    );
+    let order = coarse / fine;
+    assert!((1.6..2.4).contains(&order), "{coarse:e} -> {fine:e}");
+    assert!(
+        fine_links < 0.7 * coarse_links,
+        "{coarse_links:e} -> {fine_links:e}"
+    );
+}
+
+/// The head yaw angle `Partial` holds.
+const HEAD: f64 = 0.2;

@@ -42,6 +42,15 @@ pub trait JointTrajectory: Send + Sync {
 
     /// Period of one gait cycle, s (the averaging window of the turning metrics).
     fn period_s(&self) -> f64;
+
+    /// The angle at which this gait holds `joint` for all time, if it does: the joint
+    /// never moves, so a backend may treat it as fixed (the rapier backend merges the
+    /// links it joins into one rigid body). `None` (the default, always correct) when the
+    /// joint may move.
+    fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
+        let _ = joint;
+        None
+    }
 }
 
 impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
@@ -51,6 +60,9 @@ impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
     fn period_s(&self) -> f64 {
         (**self).period_s()
     }
+    fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
+        (**self).constant_angle(joint)
+    }
 }
 
 impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
@@ -59,6 +71,9 @@ impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
     }
     fn period_s(&self) -> f64 {
         (**self).period_s()
+    }
+    fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
+        (**self).constant_angle(joint)
     }
 }
 

@@ -543,10 +543,21 @@ impl Robot {
     /// parallel-axis theorem. Allocation-free.
     #[must_use]
     pub fn composite(&self, poses: impl IntoIterator<Item = Isometry3<f64>>) -> RigidBody {
+        self.composite_of((0..self.links.len()).map(LinkId).zip(poses))
+    }
+
+    /// [`composite`](Robot::composite) over some links only: each `(link, pose)` places
+    /// one link frame; the inertia is about the frame's origin. Allocation-free.
+    #[must_use]
+    pub fn composite_of(
+        &self,
+        parts: impl IntoIterator<Item = (LinkId, Isometry3<f64>)>,
+    ) -> RigidBody {
         let mut mass = 0.0;
         let mut first = Vec3::zeros();
         let mut inertia = Mat3::zeros();
-        for (link, pose) in self.links.iter().zip(poses) {
+        for (id, pose) in parts {
+            let link = &self.links[id.0];
             let r: Rotation3<f64> = pose.rotation.to_rotation_matrix();
             let c = pose * nalgebra::Point3::from(link.com_m);
             let c = c.coords;
