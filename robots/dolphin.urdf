@@ -69,7 +69,9 @@
   <!-- Pectoral fins: swing joint about the spanwise axis (y) at (px, +-pz, 0), then the flap
        joint about the vertical axis (z) so that the fin sweeps front and back; fin centroid
        ry outboard and rz below the joint. The right flap axis is -z so that equal joint
-       angles on both sides are mirror images. -->
+       angles on both sides are mirror images. The swing range (+-120 deg, assumed: the
+       paper gives none) reaches the upright posture of the paper's eq. 22 (swing 90 deg)
+       with room to oscillate about it. -->
   <link name="pectoral_left_swing_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -82,7 +84,7 @@
     <child link="pectoral_left_swing_link"/>
     <origin xyz="0.120 0.140 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.0471975512" upper="1.0471975512" effort="5" velocity="15"/>
+    <limit lower="-2.0943951024" upper="2.0943951024" effort="5" velocity="15"/>
   </joint>
   <link name="pectoral_left_fin">
     <inertial>
@@ -115,7 +117,7 @@
     <child link="pectoral_right_swing_link"/>
     <origin xyz="0.120 -0.140 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.0471975512" upper="1.0471975512" effort="5" velocity="15"/>
+    <limit lower="-2.0943951024" upper="2.0943951024" effort="5" velocity="15"/>
   </joint>
   <link name="pectoral_right_fin">
     <inertial>

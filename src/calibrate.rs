@@ -85,6 +85,12 @@ pub const PARAMETERS: &[Parameter] = &[
         upper: 50.0,
     },
     Parameter {
+        name: "pectoral_posture_deg",
+        location: "gait_defaults.pectoral_posture_deg",
+        lower: 0.0,
+        upper: 90.0,
+    },
+    Parameter {
         name: "moment_damping_yaw",
         location: "quasi-steady moment_damping_n_m_s2[2]",
         lower: 0.0,
@@ -102,11 +108,14 @@ pub const PARAMETERS: &[Parameter] = &[
         lower: 0.05,
         upper: 2.0,
     },
+    // Cross-flow drag coefficients of bluff sections lie within 0-2 (Hoerner 1965: a
+    // circular cylinder about 1.2, a flat plate broadside 2.0); a wider bound let a fit
+    // put 18.6 on the head, fitting numbers with an unphysical force.
     Parameter {
         name: "cross_flow_coefficient",
         location: "resistive body_cross_flow_coefficient",
         lower: 0.0,
-        upper: 20.0,
+        upper: 2.0,
     },
     Parameter {
         name: "fin_normal_drag_coefficient",
@@ -114,11 +123,14 @@ pub const PARAMETERS: &[Parameter] = &[
         lower: 0.0,
         upper: 5.0,
     },
+    // Cross-flow drag coefficients of bluff sections lie within 0-2 (Hoerner 1965: a
+    // circular cylinder about 1.2, a flat plate broadside 2.0); a wider bound let a fit
+    // put 18.6 on the head, fitting numbers with an unphysical force.
     Parameter {
         name: "head_cross_flow_coefficient",
         location: "resistive head_cross_flow_coefficient",
         lower: 0.0,
-        upper: 20.0,
+        upper: 2.0,
     },
     Parameter {
         name: "munk_relief_fraction",

@@ -144,3 +144,20 @@ fn trend_violations_are_zero_when_the_trend_holds_and_measure_a_reversal() {
     );
     assert!(v[2] == 0.0 && v[3] == 0.0, "{v:?}");
 }
+
+/// The library's `GaitParams::default()` is the embedded default model's calibrated
+/// `[gait_defaults]`, so that a program using the library gets the gait the model was
+/// fitted with, as the CLI does.
+#[test]
+fn gait_defaults_of_the_library_match_the_default_model() {
+    let spec = tursiops::hydro::ModelSpec::paper().unwrap();
+    let table = spec
+        .gait_defaults
+        .clone()
+        .expect("the default model has [gait_defaults]");
+    let text = toml::to_string(&table).unwrap();
+    let from_model = tursiops::gait::GaitSpec::from_toml(&text, Path::new("model"))
+        .unwrap()
+        .params;
+    assert_eq!(from_model, tursiops::GaitParams::default());
+}

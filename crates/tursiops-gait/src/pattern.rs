@@ -114,13 +114,14 @@ pub struct GaitParams {
     pub direction: Direction,
     /// Caudal beat frequency, Hz. Default 1.0 (calibrated).
     pub caudal_frequency_hz: f64,
-    /// Caudal beat amplitude, rad. Default 10.873 deg (calibrated, `models/paper-quasi-steady.toml`).
+    /// Caudal beat amplitude, rad. Default 9.664 deg (calibrated: the default model's
+    /// `[gait_defaults]`, `models/paper-quasi-steady.toml`, as every calibrated default here).
     pub caudal_amplitude_rad: f64,
     /// Pectoral fin frequency, Hz (the paper's swept parameter). Default 1.0.
     pub pectoral_frequency_hz: f64,
-    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 52.196 deg (calibrated).
+    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 12.517 deg (calibrated).
     pub flap_amplitude_rad: f64,
-    /// Swing amplitude of the inner fin (Pattern II), rad. Default 12.536 deg (calibrated).
+    /// Swing amplitude of the inner fin (Pattern II), rad. Default 5.905 deg (calibrated).
     pub swing_amplitude_rad: f64,
     /// Outer-fin amplitude as a fraction of the inner fin's. 0 moves the inner fin alone
     /// (the paper's "swing of the unilateral pectoral fin"); 1 is symmetric, which gives
@@ -131,9 +132,15 @@ pub struct GaitParams {
     /// Constant offset of the caudal joint, rad: how a fish with a yawing tail turns
     /// (mirrored for a right turn when the joint yaws). Default 0.
     pub caudal_bias_rad: f64,
-    /// Constant swing (feathering) angle of the inner fin in the fin patterns, rad.
-    /// Default 0.
+    /// Constant swing (feathering) angle of the inner fin in the fin patterns, rad, on
+    /// top of the posture. Default 0.
     pub swing_bias_rad: f64,
+    /// Posture of both pectoral fins in the fin patterns (I, II, IV): the swing angle they
+    /// hold (I, IV) or oscillate about (II), rad. 0 keeps them level, as Pattern III's
+    /// fins are; pi/2 (default) is the paper's eq. 22, whose normal at zero joint angles
+    /// points forward (fin upright, broadside to the flow). Pattern III holds the fins
+    /// level whatever this is (the paper says so).
+    pub pectoral_posture_rad: f64,
     /// Head yaw offset, rad, positive to the left (Patterns III, IV). Default 0.
     pub head_offset_rad: f64,
     /// Duration of the smooth ramp-in of every amplitude and offset, s. Default 2.
@@ -146,14 +153,15 @@ impl Default for GaitParams {
             pattern: Pattern::Straight,
             direction: Direction::Left,
             caudal_frequency_hz: 1.0,
-            caudal_amplitude_rad: 10.87343543164728f64.to_radians(),
+            caudal_amplitude_rad: 9.66437395931846f64.to_radians(),
             pectoral_frequency_hz: 1.0,
-            flap_amplitude_rad: 52.196446087956026f64.to_radians(),
-            swing_amplitude_rad: 12.53605522051326f64.to_radians(),
+            flap_amplitude_rad: 12.517468149405047f64.to_radians(),
+            swing_amplitude_rad: 5.905284235040535f64.to_radians(),
             outer_amplitude_ratio: 0.0,
             pectoral_phase_rad: PI,
             caudal_bias_rad: 0.0,
             swing_bias_rad: 0.0,
+            pectoral_posture_rad: std::f64::consts::FRAC_PI_2,
             head_offset_rad: 0.0,
             ramp_s: 2.0,
         }
@@ -377,6 +385,7 @@ impl PatternGait {
         check_non_negative("ramp_s", p.ramp_s)?;
         check_finite("pectoral_phase_rad", p.pectoral_phase_rad)?;
         check_finite("swing_bias_rad", p.swing_bias_rad)?;
+        check_finite("pectoral_posture_rad", p.pectoral_posture_rad)?;
         check_finite("caudal_bias_rad", p.caudal_bias_rad)?;
         check_finite("head_offset_rad", p.head_offset_rad)?;
         if p.pattern.uses_fins() {
@@ -446,14 +455,12 @@ impl PatternGait {
                         p.flap_amplitude_rad * if k == 0 { 1.0 } else { p.outer_amplitude_ratio };
                     limit_check(need(*id, name)?, "flap amplitude", -a, a)?;
                 }
-                if p.swing_bias_rad != 0.0 {
-                    let name = &names.swing[inner];
-                    limit_check(
-                        need(swing[0], name)?,
-                        "swing bias",
-                        p.swing_bias_rad,
-                        p.swing_bias_rad,
-                    )?;
+                for (k, id) in swing.iter().enumerate() {
+                    let b = p.pectoral_posture_rad + if k == 0 { p.swing_bias_rad } else { 0.0 };
+                    if b != 0.0 {
+                        let name = &names.swing[if k == 0 { inner } else { outer }];
+                        limit_check(need(*id, name)?, "pectoral posture + swing bias", b, b)?;
+                    }
                 }
             }
             Pattern::Swinging => {
@@ -464,7 +471,13 @@ impl PatternGait {
                     } else {
                         (p.swing_amplitude_rad * p.outer_amplitude_ratio, 0.0)
                     };
-                    limit_check(need(*id, name)?, "swing amplitude + bias", b - a, b + a)?;
+                    let b = b + p.pectoral_posture_rad;
+                    limit_check(
+                        need(*id, name)?,
+                        "swing amplitude + posture + bias",
+                        b - a,
+                        b + a,
+                    )?;
                 }
             }
             _ => {}
@@ -508,10 +521,10 @@ enum Drive {
 }
 
 impl PatternGait {
-    /// Every joint the pattern drives and how (at most five; `None` ids are unused
+    /// Every joint the pattern drives and how (at most six; `None` ids are unused
     /// slots). Joints not listed stay at rest. Both [`JointTrajectory::sample`] and
     /// [`JointTrajectory::constant_angle`] read this one list.
-    fn drives(&self) -> [(Option<JointId>, Drive); 5] {
+    fn drives(&self) -> [(Option<JointId>, Drive); 6] {
         let p = &self.params;
         let f = p.pectoral_frequency_hz;
         let ratio = p.outer_amplitude_ratio;
@@ -541,6 +554,7 @@ impl PatternGait {
         } else {
             unused
         };
+        let posture = p.pectoral_posture_rad;
         let fins = match p.pattern {
             Pattern::Flapping | Pattern::HeadAndFins => [
                 (self.flap[0], osc(p.flap_amplitude_rad, 0.0, 0.0)),
@@ -548,26 +562,28 @@ impl PatternGait {
                     self.flap[1],
                     osc(ratio * p.flap_amplitude_rad, 0.0, -p.pectoral_phase_rad),
                 ),
-                if p.swing_bias_rad != 0.0 {
-                    (self.swing[0], osc(0.0, p.swing_bias_rad, 0.0))
-                } else {
-                    unused
-                },
+                (self.swing[0], osc(0.0, posture + p.swing_bias_rad, 0.0)),
+                (self.swing[1], osc(0.0, posture, 0.0)),
             ],
             Pattern::Swinging => [
                 (
                     self.swing[0],
-                    osc(p.swing_amplitude_rad, p.swing_bias_rad, 0.0),
+                    osc(p.swing_amplitude_rad, posture + p.swing_bias_rad, 0.0),
                 ),
                 (
                     self.swing[1],
-                    osc(ratio * p.swing_amplitude_rad, 0.0, -p.pectoral_phase_rad),
+                    osc(
+                        ratio * p.swing_amplitude_rad,
+                        posture,
+                        -p.pectoral_phase_rad,
+                    ),
                 ),
                 unused,
+                unused,
             ],
-            Pattern::Straight | Pattern::HeadOffset => [unused; 3],
+            Pattern::Straight | Pattern::HeadOffset => [unused; 4],
         };
-        [caudal, head, fins[0], fins[1], fins[2]]
+        [caudal, head, fins[0], fins[1], fins[2], fins[3]]
     }
 }
 

@@ -35,6 +35,7 @@ struct GaitFile {
     outer_amplitude_ratio: Option<f64>,
     pectoral_phase_deg: Option<f64>,
     swing_bias_deg: Option<f64>,
+    pectoral_posture_deg: Option<f64>,
     head_offset_deg: Option<f64>,
     ramp_s: Option<f64>,
     joints: Option<JointsFile>,
@@ -104,6 +105,7 @@ impl GaitSpec {
         set!(outer_amplitude_ratio, outer_amplitude_ratio);
         set!(pectoral_phase_rad, pectoral_phase_deg, deg);
         set!(swing_bias_rad, swing_bias_deg, deg);
+        set!(pectoral_posture_rad, pectoral_posture_deg, deg);
         set!(head_offset_rad, head_offset_deg, deg);
         set!(ramp_s, ramp_s);
         let mut joints = JointNames::default();
@@ -139,6 +141,7 @@ impl GaitSpec {
             "outer_amplitude_ratio" => params.outer_amplitude_ratio,
             "pectoral_phase_deg" => params.pectoral_phase_rad.to_degrees(),
             "swing_bias_deg" => params.swing_bias_rad.to_degrees(),
+            "pectoral_posture_deg" => params.pectoral_posture_rad.to_degrees(),
             "head_offset_deg" => params.head_offset_rad.to_degrees(),
             "ramp_s" => params.ramp_s,
             _ => return None,

@@ -189,3 +189,56 @@ fn constant_angles_agree_with_the_sampled_motion() {
         }
     }
 }
+
+/// The pectoral posture of the paper's eq. 22 (swing 90 deg): in Pattern I both fins stand
+/// upright, their normals along the body's x axis (eq. 22 at zero angles), while in
+/// Pattern III they stay level whatever the posture; Pattern II oscillates about it.
+#[test]
+fn upright_posture_turns_the_fin_normals_forward_in_the_fin_patterns_only() {
+    use tursiops_robot::Kinematics;
+    let r = Robot::dolphin().unwrap();
+    let posture = std::f64::consts::FRAC_PI_2;
+    let normals = |pattern: Pattern, t: f64| {
+        let g = PatternGait::new(
+            &r,
+            GaitParams {
+                pattern,
+                pectoral_posture_rad: posture,
+                head_offset_rad: 0.3,
+                ..GaitParams::default()
+            },
+        )
+        .unwrap();
+        let m = sample(&g, &r, t);
+        let mut k = Kinematics::new(&r);
+        k.update(&r, &m);
+        let swing = |name: &str| m[r.joint_id(name).unwrap().0].angle_rad;
+        let fins: Vec<_> = r
+            .surfaces
+            .iter()
+            .zip(&k.surfaces)
+            .filter(|(s, _)| s.role == tursiops_robot::SurfaceRole::Pectoral)
+            .map(|(_, e)| e.normal)
+            .collect();
+        (
+            swing("pectoral_left_swing"),
+            swing("pectoral_right_swing"),
+            fins,
+        )
+    };
+    // After the ramp, at a flap angle of zero (t = 10 s: whole cycles of 1 Hz).
+    let (l, rt, fins) = normals(Pattern::Flapping, 10.0);
+    assert!((l - posture).abs() < 1e-12 && (rt - posture).abs() < 1e-12);
+    for n in &fins {
+        assert!(n.x.abs() > 1.0 - 1e-9, "fin normal {n}");
+    }
+    let (l, rt, fins) = normals(Pattern::HeadOffset, 10.0);
+    assert_eq!((l, rt), (0.0, 0.0));
+    for n in &fins {
+        assert!(n.z.abs() > 1.0 - 1e-9, "fin normal {n}");
+    }
+    // Pattern II: the inner (left) fin swings about the posture, a quarter period in.
+    let (l, _, _) = normals(Pattern::Swinging, 10.25);
+    let a = GaitParams::default().swing_amplitude_rad;
+    assert!((l - (posture + a)).abs() < 1e-9, "{l}");
+}
