@@ -25,11 +25,15 @@ proptest! {
     fn right_turn_mirrors_left_turn(
         pattern in prop::sample::select(vec![Pattern::Flapping, Pattern::Swinging, Pattern::HeadOffset, Pattern::HeadAndFins]),
         freq in 0.5f64..2.0, head_deg in 5.0f64..40.0, ratio in 0.0f64..0.8,
-        phase in 0.0f64..std::f64::consts::TAU, amp in 0.2f64..0.8, caudal_amp in 0.1f64..0.3,
+        phase in 0.0f64..std::f64::consts::TAU, amp in 0.2f64..0.5, caudal_amp in 0.1f64..0.3,
+        // Level fins or eq. 22's upright posture; amplitudes up to 0.5 rad keep Pattern II's
+        // swing about 90 deg inside the joint's 120 deg.
+        posture in prop::sample::select(vec![0.0, std::f64::consts::FRAC_PI_2]),
     ) {
         let left = GaitParams {
             pattern, pectoral_frequency_hz: freq, head_offset_rad: head_deg.to_radians(), outer_amplitude_ratio: ratio,
             pectoral_phase_rad: phase, flap_amplitude_rad: amp, swing_amplitude_rad: amp, caudal_amplitude_rad: caudal_amp,
+            pectoral_posture_rad: posture,
             ..GaitParams::default()
         };
         let right = GaitParams { direction: Direction::Right, ..left };

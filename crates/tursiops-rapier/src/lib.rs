@@ -279,27 +279,23 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         // degrees of freedom make rapier's mass matrix smaller (its assembly and
         // factorisation were half of a step). A gait that holds every joint keeps them all.
         let held = |j: usize| {
-            let joint = &robot.joints()[j];
-            match joint.kind {
-                JointKind::Fixed => Some(0.0),
-                _ => gait.constant_angle(tursiops_robot::JointId(j)),
-            }
+            robot.joints()[j].kind == JointKind::Fixed
+                || gait.constant_angle(tursiops_robot::JointId(j)).is_some()
         };
-        let fuse = (0..robot.joints().len()).any(|j| held(j).is_none());
+        let fuse = !(0..robot.joints().len()).all(held);
         let mut host: Vec<usize> = (0..links.len()).collect();
-        let mut rel = vec![nalgebra::Isometry3::identity(); links.len()];
         for (i, link) in links.iter().enumerate().skip(1) {
-            let Some(jid) = link.parent_joint else {
-                continue;
-            };
-            let joint = &robot.joints()[jid.0];
-            if let (true, Some(angle)) = (fuse, held(jid.0)) {
-                let p = joint.parent.0;
-                host[i] = host[p];
-                rel[i] =
-                    rel[p] * joint.origin * UnitQuaternion::from_axis_angle(&joint.axis, angle);
+            if let Some(jid) = link.parent_joint
+                && fuse
+                && held(jid.0)
+            {
+                host[i] = host[robot.joints()[jid.0].parent.0];
             }
         }
+        // A held joint is at its constant angle from t = 0, so the start poses fix `rel`.
+        let rel: Vec<nalgebra::Isometry3<f64>> = (0..links.len())
+            .map(|i| start_poses[host[i]].inverse() * start_poses[i])
+            .collect();
         let group = |h: usize| {
             let (host, rel) = (&host, &rel);
             robot.composite_of(
@@ -320,12 +316,9 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         for h in (0..links.len()).filter(|&k| host[k] == k) {
             let frame = body_pose * start_poses[h] * nalgebra::Translation3::from(offset(h));
             let g = group(h);
-            // Inertia about the group's centre of mass (parallel axis from the frame).
-            let c = g.com_m;
-            let inertia =
-                g.inertia_kg_m2 - g.mass_kg * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
+            let inertia = g.inertia_about_com();
             let props = MassProperties::with_inertia_matrix(
-                v3(&(c - offset(h))),
+                v3(&(g.com_m - offset(h))),
                 g.mass_kg,
                 rapier3d_f64::math::Matrix::from_cols(
                     v3(&inertia.column(0).into_owned()),

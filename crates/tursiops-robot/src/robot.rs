@@ -198,6 +198,16 @@ pub struct RigidBody {
     pub inertia_kg_m2: Mat3,
 }
 
+impl RigidBody {
+    /// The inertia about the centre of mass instead of the origin (body axes, kg m^2):
+    /// the parallel-axis theorem of [`Robot::composite_of`] undone.
+    #[must_use]
+    pub fn inertia_about_com(&self) -> Mat3 {
+        let c = self.com_m;
+        self.inertia_kg_m2 - self.mass_kg * (Mat3::identity() * c.dot(&c) - c * c.transpose())
+    }
+}
+
 /// A validated robot description.
 #[derive(Clone, Debug)]
 pub struct Robot {

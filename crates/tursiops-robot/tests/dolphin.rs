@@ -214,3 +214,29 @@ fn loads_from_files_on_disk() {
             .contains("nope.hydro.toml")
     );
 }
+
+/// A subset composite: over every link it is the whole robot's composite; over one link
+/// at its own frame, its inertia about the centre of mass is the URDF inertial's.
+#[test]
+fn composite_of_links_and_inertia_about_the_centre_of_mass() {
+    let r = dolphin();
+    let poses = r.link_poses(&[]);
+    let all = r.composite_of(
+        poses
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (tursiops_robot::LinkId(i), *p)),
+    );
+    let whole = r.rigid_body();
+    assert!((all.mass_kg - whole.mass_kg).abs() < 1e-12);
+    assert!((all.inertia_kg_m2 - whole.inertia_kg_m2).abs().max() < 1e-12);
+    let fin = r.link_id("pectoral_left_fin").unwrap();
+    let one = r.composite_of([(fin, nalgebra::Isometry3::identity())]);
+    let link = &r.links()[fin.0];
+    assert!((one.com_m - link.com_m).norm() < 1e-15);
+    assert!((one.inertia_about_com() - link.inertia_kg_m2).abs().max() < 1e-15);
+    // About the origin it is larger by the parallel-axis term m (|c|^2 - c_z^2) about z.
+    let c = link.com_m;
+    let dz = one.inertia_kg_m2[(2, 2)] - link.inertia_kg_m2[(2, 2)];
+    assert!((dz - link.mass_kg * (c.x * c.x + c.y * c.y)).abs() < 1e-15);
+}
