@@ -85,3 +85,53 @@ fn with_tank_walls_a_600_s_straight_run_stays_inside_the_tank() {
     }
     assert!(travelled > 60.0, "swam only {travelled} m");
 }
+
+/// A gait that hides which joints it holds, so the rapier backend keeps every joint.
+struct Opaque<'g>(&'g PatternGait);
+impl tursiops::robot::JointTrajectory for Opaque<'_> {
+    fn sample(&self, t_s: f64, out: &mut [tursiops::robot::JointMotion]) {
+        self.0.sample(t_s, out);
+    }
+    fn period_s(&self) -> f64 {
+        self.0.period_s()
+    }
+}
+
+/// Rebuilding the world when ramped joints come to rest (Pattern IV: the head at its
+/// offset and the swings at eq. 22's posture, at the end of the 2 s ramp), with their
+/// links merged, changes only rapier's first-order discretisation: 6-DOF runs with and
+/// without it differ by O(dt), halving with dt, and by less than 1e-4 at dt = 1 ms.
+#[test]
+fn rebuilding_when_ramped_joints_come_to_rest_leaves_the_motion_unchanged() {
+    use tursiops::robot::JointTrajectory;
+    let robot = Robot::dolphin().unwrap();
+    let model = ModelSpec::paper().unwrap().build(&robot).unwrap();
+    let gait = PatternGait::new(
+        &robot,
+        GaitParams {
+            pattern: Pattern::HeadAndFins,
+            head_offset_rad: 30f64.to_radians(),
+            ..GaitParams::default()
+        },
+    )
+    .unwrap();
+    let head = robot.joint_id("head_yaw").unwrap();
+    assert_eq!(gait.held_from(head), Some((2.0, 30f64.to_radians())));
+    let run = |gait: &dyn JointTrajectory, dt_s: f64| {
+        let options = RapierOptions {
+            dt_s,
+            ..RapierOptions::default()
+        };
+        let mut sim = RapierSimulator::new(&robot, &model, gait, options, &State::rest()).unwrap();
+        for _ in 0..(5.0 / dt_s).round() as usize {
+            sim.step().unwrap();
+        }
+        assert!(sim.state().position().norm() > 0.3, "it swam");
+        sim.state()
+    };
+    let gap = |dt: f64| (run(&gait, dt).0 - run(&Opaque(&gait), dt).0).abs().max();
+    let (coarse, fine) = (gap(1e-3), gap(0.5e-3));
+    assert!(coarse < 1e-4, "{coarse:e}");
+    let order = coarse / fine;
+    assert!((1.5..2.5).contains(&order), "{coarse:e} -> {fine:e}");
+}

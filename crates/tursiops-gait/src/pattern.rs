@@ -614,6 +614,30 @@ impl JointTrajectory for PatternGait {
         }
     }
 
+    fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
+        let ramp = self.params.ramp_s.max(0.0);
+        let mut held = Some((0.0, 0.0));
+        for (id, drive) in self.drives() {
+            if id != Some(joint) {
+                continue;
+            }
+            let angle = match drive {
+                Drive::Oscillate {
+                    amplitude, bias, ..
+                } => {
+                    if amplitude != 0.0 {
+                        return None;
+                    }
+                    bias
+                }
+                Drive::Offset { angle } => angle,
+            };
+            // Ramped in: still once the ramp is over (its rate vanishes there).
+            held = Some((if angle == 0.0 { 0.0 } else { ramp }, angle));
+        }
+        held
+    }
+
     fn constant_angle(&self, joint: JointId) -> Option<f64> {
         let ramped = self.params.ramp_s > 0.0;
         let mut angle = Some(0.0);

@@ -180,6 +180,23 @@ fn constant_angles_agree_with_the_sampled_motion() {
                 }
                 assert_eq!(constant.is_none(), moved, "{pattern:?} {}", joint.name);
                 held += usize::from(constant.is_some());
+                // `held_from`: constant from t = 0 when constant at all, and otherwise
+                // still at its angle from its time on (a ramped offset), if it says so.
+                let from = g.held_from(id);
+                if let Some(a) = constant {
+                    assert_eq!(from, Some((0.0, a)), "{pattern:?} {}", joint.name);
+                }
+                if let Some((t0, a)) = from {
+                    for k in 0..200 {
+                        let m = sample(&g, &r, t0 + k as f64 * 0.0173);
+                        assert_eq!(m[j].angle_rad, a, "{pattern:?} {}", joint.name);
+                        assert_eq!(m[j].rate_rad_s, 0.0, "{pattern:?} {}", joint.name);
+                    }
+                }
+                // The head is ramped to its offset and then held.
+                if joint.name == "head_yaw" && pattern == Pattern::HeadOffset {
+                    assert_eq!(from.map(|f| f.0), Some(GaitParams::default().ramp_s));
+                }
             }
             // The head pitch joint is never driven; a straight run holds all but the tail.
             assert!(held >= 1, "{pattern:?}");

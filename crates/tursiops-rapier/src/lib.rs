@@ -7,8 +7,9 @@
 //! that it lands on the gait's angle. The fins' and the head's inertia therefore react on
 //! the body, which the native integrators (one rigid body with the rest-pose composite
 //! inertia, as in the paper) leave out. Links on fixed joints, or on joints the gait
-//! holds still ([`JointTrajectory::constant_angle`]), are merged into their parent's
-//! rigid body: a smaller multibody, the same motion.
+//! holds still ([`JointTrajectory::constant_angle`], or from a later time on,
+//! [`JointTrajectory::held_from`]), are merged into their parent's rigid body (from that
+//! time on): a smaller multibody, the same motion.
 //!
 //! Rapier knows nothing of the fluid. This adapter adds it in two parts (details and the
 //! derivation in `docs/MODEL.md`, "The rapier backend"):
@@ -228,6 +229,9 @@ pub struct RapierSimulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Siz
     kinematics: Kinematics,
     time_s: f64,
     steps: usize,
+    /// When a joint the gait ramps to a held angle comes to rest: the world is rebuilt
+    /// then with that joint's links merged.
+    rebuild_at: Option<f64>,
     /// Body-frame twist at the body origin.
     lin: Vec3,
     ang: Vec3,
@@ -246,6 +250,21 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         options: RapierOptions,
         start: &State,
     ) -> Result<Self, DynamicsError> {
+        Self::build(robot, model, gait, options, start, 0.0)
+    }
+
+    /// The world at time `t0` with the body in `start`: joints at the gait's angles of
+    /// `t0`, and merged into their parents the links of joints held still from `t0` on.
+    /// When more joints will be held later (a ramped offset), `step` rebuilds the world
+    /// then (`rebuild_at`).
+    fn build(
+        robot: &'a Robot,
+        model: &'a M,
+        gait: &'a G,
+        options: RapierOptions,
+        start: &State,
+        t0: f64,
+    ) -> Result<Self, DynamicsError> {
         let invalid = |key: &str, value: String, reason: &str| DynamicsError::InvalidValue {
             key: key.into(),
             value,
@@ -261,7 +280,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         if let Some(tank) = &options.tank {
             tank.validate()?;
         }
-        check_divergence(0.0, &start.0)?;
+        check_divergence(t0, &start.0)?;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO; // weight and buoyancy are the force model's
         world.integration_parameters.dt = options.dt_s;
@@ -270,7 +289,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
 
         let links = robot.links();
         let mut motions = vec![JointMotion::default(); robot.joints().len()];
-        gait.sample(0.0, &mut motions);
+        gait.sample(t0, &mut motions);
         let angles: Vec<f64> = motions.iter().map(|m| m.angle_rad).collect();
         let start_poses = robot.link_poses(&angles);
         // Links joined to their parent by a fixed joint, or by one the gait holds still
@@ -278,10 +297,16 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         // carries link i, `rel[i]` link i's frame in the host's frame. Fewer bodies and
         // degrees of freedom make rapier's mass matrix smaller (its assembly and
         // factorisation were half of a step). A gait that holds every joint keeps them all.
-        let held = |j: usize| {
-            robot.joints()[j].kind == JointKind::Fixed
-                || gait.constant_angle(tursiops_robot::JointId(j)).is_some()
+        let held_from = |j: usize| match robot.joints()[j].kind {
+            JointKind::Fixed => Some(0.0),
+            _ => gait.held_from(tursiops_robot::JointId(j)).map(|(t, _)| t),
         };
+        let held = |j: usize| held_from(j).is_some_and(|t| t <= t0);
+        // The next time a joint comes to rest, if any: the world is rebuilt then.
+        let rebuild_at = (0..robot.joints().len())
+            .filter_map(held_from)
+            .filter(|&t| t > t0)
+            .reduce(f64::min);
         let fuse = !(0..robot.joints().len()).all(held);
         let mut host: Vec<usize> = (0..links.len()).collect();
         for (i, link) in links.iter().enumerate().skip(1) {
@@ -516,8 +541,9 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             added,
             motions,
             kinematics,
-            time_s: 0.0,
+            time_s: t0,
             steps: 0,
+            rebuild_at,
             lin: start.linear_velocity(),
             ang: start.angular_velocity(),
         };
@@ -796,7 +822,50 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         self.write_root_twist();
         self.time_s = t + dt;
         self.steps += 1;
-        check_divergence(self.time_s, &self.state().0)
+        check_divergence(self.time_s, &self.state().0)?;
+        if self.rebuild_at.is_some_and(|t_rest| self.time_s >= t_rest) {
+            // The joints that have come to rest ride on their parents from now on. The
+            // body's pose and twist carry over; the merged joints' rates are zero, so
+            // no momentum is lost.
+            let steps = self.steps;
+            let rates = self.joint_rates();
+            *self = Self::build(
+                self.robot,
+                self.model,
+                self.gait,
+                self.options,
+                &self.state(),
+                self.time_s,
+            )?;
+            self.steps = steps;
+            // The joints still driven keep their rates: the next step's momentum jump is
+            // measured from them, as without the rebuild.
+            if let Some(mb) = self
+                .world
+                .multibody_joints
+                .get_multibody_mut(self.multibody)
+            {
+                let mut g = mb.generalized_velocity_mut();
+                for (d, rate) in self.driven.iter().zip(&rates) {
+                    if let (Some(d), Some(rate)) = (d, rate) {
+                        g[d.dof] = *rate;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every driven joint's rate as rapier holds it (indexed by `JointId`).
+    fn joint_rates(&self) -> Vec<Option<f64>> {
+        let mb = self.world.multibody_joints.get_multibody(self.multibody);
+        self.driven
+            .iter()
+            .map(|d| {
+                let (d, mb) = (d.as_ref()?, mb?);
+                Some(mb.generalized_velocity()[d.dof])
+            })
+            .collect()
     }
 
     /// Moves the body frame to `x`, `q` (joints unchanged).

@@ -51,6 +51,13 @@ pub trait JointTrajectory: Send + Sync {
         let _ = joint;
         None
     }
+
+    /// From when on, and at what angle, this gait holds `joint` still, if it does (a head
+    /// ramped to its offset, say): `(time_s, angle_rad)`. The default is
+    /// [`constant_angle`](JointTrajectory::constant_angle) from t = 0.
+    fn held_from(&self, joint: crate::JointId) -> Option<(f64, f64)> {
+        self.constant_angle(joint).map(|a| (0.0, a))
+    }
 }
 
 impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
@@ -63,6 +70,9 @@ impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
     fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
         (**self).constant_angle(joint)
     }
+    fn held_from(&self, joint: crate::JointId) -> Option<(f64, f64)> {
+        (**self).held_from(joint)
+    }
 }
 
 impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
@@ -74,6 +84,9 @@ impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
     }
     fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
         (**self).constant_angle(joint)
+    }
+    fn held_from(&self, joint: crate::JointId) -> Option<(f64, f64)> {
+        (**self).held_from(joint)
     }
 }
 
