@@ -639,30 +639,8 @@ impl JointTrajectory for PatternGait {
     }
 
     fn constant_angle(&self, joint: JointId) -> Option<f64> {
-        let ramped = self.params.ramp_s > 0.0;
-        let mut angle = Some(0.0);
-        for (id, drive) in self.drives() {
-            if id != Some(joint) {
-                continue;
-            }
-            // A ramp moves any nonzero offset; without one the offset is held from t = 0.
-            let held = match drive {
-                Drive::Oscillate {
-                    amplitude, bias, ..
-                } => {
-                    if amplitude != 0.0 {
-                        return None;
-                    }
-                    bias
-                }
-                Drive::Offset { angle } => angle,
-            };
-            if held != 0.0 && ramped {
-                return None;
-            }
-            angle = Some(held);
-        }
-        angle
+        self.held_from(joint)
+            .and_then(|(t, angle)| (t == 0.0).then_some(angle))
     }
 
     fn period_s(&self) -> f64 {

@@ -165,15 +165,25 @@ impl JointTrajectory for SinusoidalGait {
         self.period_s
     }
 
-    fn constant_angle(&self, joint: JointId) -> Option<f64> {
-        let mut angle = Some(0.0);
+    fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
+        let mut held = Some((0.0, 0.0));
         for o in self.oscillators.iter().filter(|o| o.joint == joint) {
-            // Still only without amplitude, and with a ramp only at zero bias.
-            if o.amplitude_rad != 0.0 || (o.bias_rad != 0.0 && self.ramp_s > 0.0) {
+            // Still only without amplitude; a ramped bias is still once the ramp is over.
+            if o.amplitude_rad != 0.0 {
                 return None;
             }
-            angle = Some(o.bias_rad);
+            let from = if o.bias_rad == 0.0 {
+                0.0
+            } else {
+                self.ramp_s.max(0.0)
+            };
+            held = Some((from, o.bias_rad));
         }
-        angle
+        held
+    }
+
+    fn constant_angle(&self, joint: JointId) -> Option<f64> {
+        self.held_from(joint)
+            .and_then(|(t, angle)| (t == 0.0).then_some(angle))
     }
 }
