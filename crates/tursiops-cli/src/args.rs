@@ -274,6 +274,15 @@ pub struct GaitArgs {
         allow_negative_numbers = true
     )]
     pub swing_amp_deg: Option<f64>,
+    /// Posture of both pectoral fins in Patterns I, II and IV, degrees: the swing angle
+    /// they hold or oscillate about (90: upright, the paper's eq. 22, the default model's;
+    /// 0: level). Pattern III keeps the fins level.
+    #[arg(
+        long = "posture-deg",
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
+    pub posture_deg: Option<f64>,
     /// Outer-fin amplitude as a fraction of the inner fin's (0: inner fin alone).
     #[arg(long = "outer-ratio", value_name = "R", allow_negative_numbers = true)]
     pub outer_ratio: Option<f64>,

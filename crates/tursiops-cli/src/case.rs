@@ -162,6 +162,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     deg(a.caudal_bias_deg, &mut params.caudal_bias_rad);
     deg(a.flap_amp_deg, &mut params.flap_amplitude_rad);
     deg(a.swing_amp_deg, &mut params.swing_amplitude_rad);
+    deg(a.posture_deg, &mut params.pectoral_posture_rad);
     deg(a.phase_deg, &mut params.pectoral_phase_rad);
     if let Some(v) = a.outer_ratio {
         params.outer_amplitude_ratio = v;
