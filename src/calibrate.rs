@@ -346,6 +346,29 @@ impl Setup {
         }
         Ok(sim.run()?.metrics)
     }
+
+    /// Directional stability of straight swimming: the straight gait, started at its
+    /// cruising surge with a yaw rate of `kick_rad_s`, over the setup's duration. A model
+    /// that is directionally stable ends with a yaw rate near zero; one that is not
+    /// sustains a turn on its own (docs/MODEL.md, "Directional instability"), and weak fin
+    /// asymmetries then all end in much the same turn.
+    pub fn straight_line_kick(&self, kick_rad_s: f64) -> Result<TurningMetrics, Error> {
+        let spec = self.spec()?;
+        let model = spec.build(&self.robot)?;
+        let sim = Simulation::new(self.robot.clone(), Box::new(model))
+            .gait(self.gait(Pattern::Straight, 1.0, 0.0)?)
+            .dynamics(DynamicsOptions {
+                munk_moment: true,
+                planar: true,
+            })
+            .integrator(IntegratorKind::Dopri5 {
+                rtol: self.rtol,
+                atol: 1e-10,
+            })
+            .initial_twist([0.25, 0.0, 0.0, 0.0, 0.0, kick_rad_s])
+            .duration_s(self.duration_s);
+        Ok(sim.run()?.metrics)
+    }
 }
 
 /// Reported against simulated numbers of one series.

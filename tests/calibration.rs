@@ -161,3 +161,27 @@ fn gait_defaults_of_the_library_match_the_default_model() {
         .params;
     assert_eq!(from_model, tursiops::GaitParams::default());
 }
+
+/// The straight-line kick measures the turn a model holds on its own (docs/MODEL.md,
+/// "Directional instability"): the default model holds one near 0.15 rad/s; strong yaw
+/// moment damping (K_D = 20 N m s^2) shrinks it under 0.01 rad/s. (Quadratic damping
+/// cannot remove it: the Munk moment's instability is linear.)
+#[test]
+fn straight_line_kick_measures_the_self_sustained_turn() {
+    let mut s = setup();
+    s.duration_s = 300.0;
+    s.window_s = None;
+    let default = s.straight_line_kick(0.05).unwrap();
+    s.set("moment_damping_yaw", 20.0).unwrap();
+    let damped = s.straight_line_kick(0.05).unwrap();
+    assert!(
+        default.yaw_rate_rad_s > 0.1,
+        "default: {}",
+        default.yaw_rate_rad_s
+    );
+    assert!(
+        damped.yaw_rate_rad_s.abs() < 0.01,
+        "damped: {}",
+        damped.yaw_rate_rad_s
+    );
+}

@@ -48,6 +48,10 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let rms = (sum2 / n.max(1) as f64).sqrt();
+    // Straight swimming kicked into a slow turn: does the model hold a turn on its own?
+    const KICK_RAD_S: f64 = 0.05;
+    let kicked = setup.straight_line_kick(KICK_RAD_S)?;
+    let self_turn = kicked.yaw_rate_rad_s.abs() > 0.1 * KICK_RAD_S;
     // Pattern I against II at the same frequencies: faster and tighter.
     let by_name = |n: &str| checks.iter().find(|c| c.name == n);
     let i_beats_ii = match (by_name("I"), by_name("II")) {
@@ -75,7 +79,8 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         println!(
             "{}",
             serde_json::to_string_pretty(
-                &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst, "pattern_i_faster_and_tighter_than_ii": i_beats_ii})
+                &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst, "pattern_i_faster_and_tighter_than_ii": i_beats_ii,
+                    "straight_kick": {"kick_rad_s": KICK_RAD_S, "yaw_rate_rad_s": kicked.yaw_rate_rad_s, "settled": kicked.settled, "sustains_a_turn": self_turn}})
             )?
         );
     } else {
@@ -136,6 +141,16 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
                 if b { "yes" } else { "NO" }
             );
         }
+        println!(
+            "straight swimming kicked at {KICK_RAD_S} rad/s ends at {:.4} rad/s{}: {}",
+            kicked.yaw_rate_rad_s,
+            if kicked.settled { "" } else { " (not settled)" },
+            if self_turn {
+                "the model sustains a turn on its own (docs/MODEL.md, \"Directional instability\")"
+            } else {
+                "directionally stable"
+            }
+        );
     }
     if let Some(x) = a.max_rel_error
         && worst > x
