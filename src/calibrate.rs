@@ -328,10 +328,18 @@ impl Setup {
         freq_hz: f64,
         head_deg: f64,
     ) -> Result<TurningMetrics, Error> {
-        let spec = self.spec()?;
-        let model = spec.build(&self.robot)?;
-        let mut sim = Simulation::new(self.robot.clone(), Box::new(model))
-            .gait(self.gait(pattern, freq_hz, head_deg)?)
+        let mut sim = self.simulation(self.gait(pattern, freq_hz, head_deg)?)?;
+        if let Some(w) = self.window_s {
+            sim = sim.metrics_window_s(w);
+        }
+        Ok(sim.run()?.metrics)
+    }
+
+    /// The setup's simulation of `gait`: planar, Munk moment on, Dormand-Prince.
+    fn simulation(&self, gait: GaitParams) -> Result<Simulation, Error> {
+        let model = self.spec()?.build(&self.robot)?;
+        Ok(Simulation::new(self.robot.clone(), Box::new(model))
+            .gait(gait)
             .dynamics(DynamicsOptions {
                 munk_moment: true,
                 planar: true,
@@ -340,11 +348,7 @@ impl Setup {
                 rtol: self.rtol,
                 atol: 1e-10,
             })
-            .duration_s(self.duration_s);
-        if let Some(w) = self.window_s {
-            sim = sim.metrics_window_s(w);
-        }
-        Ok(sim.run()?.metrics)
+            .duration_s(self.duration_s))
     }
 
     /// Directional stability of straight swimming: the straight gait, started at its
@@ -353,20 +357,9 @@ impl Setup {
     /// sustains a turn on its own (docs/MODEL.md, "Directional instability"), and weak fin
     /// asymmetries then all end in much the same turn.
     pub fn straight_line_kick(&self, kick_rad_s: f64) -> Result<TurningMetrics, Error> {
-        let spec = self.spec()?;
-        let model = spec.build(&self.robot)?;
-        let sim = Simulation::new(self.robot.clone(), Box::new(model))
-            .gait(self.gait(Pattern::Straight, 1.0, 0.0)?)
-            .dynamics(DynamicsOptions {
-                munk_moment: true,
-                planar: true,
-            })
-            .integrator(IntegratorKind::Dopri5 {
-                rtol: self.rtol,
-                atol: 1e-10,
-            })
-            .initial_twist([0.25, 0.0, 0.0, 0.0, 0.0, kick_rad_s])
-            .duration_s(self.duration_s);
+        let sim = self
+            .simulation(self.gait(Pattern::Straight, 1.0, 0.0)?)?
+            .initial_twist([0.25, 0.0, 0.0, 0.0, 0.0, kick_rad_s]);
         Ok(sim.run()?.metrics)
     }
 }
