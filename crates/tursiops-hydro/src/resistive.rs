@@ -106,11 +106,12 @@ impl Resistive {
         let body = input.body;
         // Fins with both coefficients zero (a model that keeps the resistive theory for
         // the head or body only) contribute nothing: skip them.
-        let fins = self.fin_normal != 0.0 || self.fin_tangential != 0.0;
-        for (surface, k) in robot.surfaces.iter().zip(&input.kinematics.surfaces) {
-            if !fins {
-                break;
-            }
+        let fins: &[_] = if self.fin_normal != 0.0 || self.fin_tangential != 0.0 {
+            &robot.surfaces
+        } else {
+            &[]
+        };
+        for (surface, k) in fins.iter().zip(&input.kinematics.surfaces) {
             if surface.role == SurfaceRole::Caudal && !self.include_caudal {
                 continue;
             }
