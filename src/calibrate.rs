@@ -132,6 +132,14 @@ pub const PARAMETERS: &[Parameter] = &[
         lower: 0.0,
         upper: 2.0,
     },
+    // Allen and Perkins's potential normal force of the inclined head, as a multiple of
+    // slender-body theory's (1).
+    Parameter {
+        name: "head_potential_factor",
+        location: "resistive head_potential_factor",
+        lower: 0.0,
+        upper: 2.0,
+    },
     Parameter {
         name: "munk_relief_fraction",
         location: "munk-relief fraction",

@@ -10,7 +10,15 @@
 //!   (the cross-flow principle), the axial flow friction `-1/2 rho C_f P_k |V_x| V_x dx`
 //!   with the perimeters P_k scaled so that they add up to the wetted area S.
 //! * Head: a slender segment along its own axis a (it yaws with the head): cross-flow drag
-//!   on its side area (head length x body height), friction on S_h along a.
+//!   on its side area (head length x body height), friction on S_h along a, and optionally
+//!   the potential (slender-body) normal force of an inclined body, the first term of
+//!   Allen and Perkins's model (H. J. Allen and E. W. Perkins, "A study of effects of
+//!   viscosity on flow over slender inclined bodies of revolution", NACA Report 1048,
+//!   1951), whose second term is the cross-flow drag above:
+//!   `F = -1/2 rho k (pi H^2 / 2) (a.V) V_perp`, of magnitude
+//!   `1/2 rho |V|^2 (pi H^2 / 2) sin(alpha) cos(alpha)` with H the body height (the
+//!   lateral added mass `rho pi H^2 / 4` of the head's base section, twice), normal to
+//!   the head's axis, reversing with the axial flow.
 
 use tursiops_robot::{SurfaceRole, Vec3};
 
@@ -36,9 +44,18 @@ pub struct Resistive {
     /// Cross-flow drag coefficient of the head (its side area meets the flow when it is
     /// yawed: the yawed head's larger frontal area).
     pub head_cross_flow: f64,
+    /// Multiple of the slender-body (potential) normal force of the inclined head
+    /// (Allen and Perkins 1951): 0 leaves it out (Taylor's theory), 1 is the theory.
+    pub head_potential: f64,
     /// Strip geometry `(x, h dx, b dx, P dx)` precomputed by [`Resistive::prepare`] for
     /// one robot; computed on the fly when empty.
     pub strip_geometry: Vec<[f64; 4]>,
+    /// Prefix sums over the strips, `(x_k, sum_{j<k} h_j dx x_j^m for m = 0..3,
+    /// sum_{j<k} P_j dx)`, one row
+    /// more than the strips, precomputed by [`Resistive::prepare`] with `strip_geometry`:
+    /// they let planar motion sum the cross-flow in closed form. Empty: the strips are
+    /// summed one by one.
+    pub strip_moments: Vec<[f64; 6]>,
 }
 
 impl Default for Resistive {
@@ -52,7 +69,9 @@ impl Default for Resistive {
             include_caudal: true,
             include_head: true,
             head_cross_flow: 1.2,
+            head_potential: 0.0,
             strip_geometry: Vec::new(),
+            strip_moments: Vec::new(),
         }
     }
 }
@@ -90,6 +109,61 @@ impl Resistive {
     /// Precomputes the body strips for `robot`, so that evaluation does no geometry.
     pub fn prepare(&mut self, robot: &tursiops_robot::Robot) {
         self.strip_geometry = strips(&robot.body, self.strips);
+        let mut row = [0.0; 6];
+        self.strip_moments = Vec::with_capacity(self.strip_geometry.len() + 1);
+        for &[x, h_dx, _, p_dx] in &self.strip_geometry {
+            row[0] = x;
+            self.strip_moments.push(row);
+            row[1] += h_dx;
+            row[2] += h_dx * x;
+            row[3] += h_dx * x * x;
+            row[4] += h_dx * x * x * x;
+            row[5] += p_dx;
+        }
+        row[0] = f64::INFINITY;
+        self.strip_moments.push(row);
+    }
+
+    /// The body's sway force and yaw moment in planar motion (no heave, no pitch rate):
+    /// the strips' `sum_k K h_k |v_k| v_k` and `sum_k K h_k x_k |v_k| v_k` with
+    /// `v_k = a + b x_k`, in closed form. `v_k` keeps one sign on either side of
+    /// `x_0 = -a/b`, so each side is `+-(a^2 S_0 + 2ab S_1 + b^2 S_2)` (and
+    /// `a^2 S_1 + 2ab S_2 + b^2 S_3` for the moment) over the prefix sums `S_m` of
+    /// `h_k x_k^m`: the same sum as the strip loop's, in a dozen operations instead of
+    /// twenty strips.
+    #[inline]
+    fn planar_cross_flow(&self, k: f64, a: f64, b: f64) -> (f64, f64) {
+        let m = &self.strip_moments;
+        let n = m.len() - 1;
+        // The strips with v_k < 0 come first when b > 0, last when b < 0; at b = 0 all
+        // have the sign of a.
+        let split = if b == 0.0 {
+            if a < 0.0 { n } else { 0 }
+        } else {
+            let x0 = -a / b;
+            m[..n].partition_point(|row| row[0] < x0)
+        };
+        let (lo, hi, total) = (&m[split], &m[split], &m[n]);
+        let sums = |from: &[f64; 6], to: &[f64; 6]| {
+            let s = [
+                to[1] - from[1],
+                to[2] - from[2],
+                to[3] - from[3],
+                to[4] - from[4],
+            ];
+            (
+                a * a * s[0] + 2.0 * a * b * s[1] + b * b * s[2],
+                a * a * s[1] + 2.0 * a * b * s[2] + b * b * s[3],
+            )
+        };
+        let (f_lo, m_lo) = sums(&m[0], lo);
+        let (f_hi, m_hi) = sums(hi, total);
+        // Below the split v_k < 0 and above it v_k >= 0 when b >= 0; the reverse when b < 0.
+        let below = if b < 0.0 { 1.0 } else { -1.0 };
+        (
+            k * (below * f_lo - below * f_hi),
+            k * (below * m_lo - below * m_hi),
+        )
     }
 }
 
@@ -138,10 +212,24 @@ impl Resistive {
         {
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
             let axis = k.normal; // the head link's x axis
-            let va = axis * axis.dot(&v);
+            let v_axial = axis.dot(&v);
+            let va = axis * v_axial;
+            let v_perp = v - va;
             let side_area = head.reynolds_length_m * robot.body.height_m;
-            let f = quad(self.head_cross_flow, side_area, rho, v - va)
-                + quad(self.body_axial, head.area_m2, rho, va);
+            let h = robot.body.height_m;
+            // Allen and Perkins's potential term: twice the base section's lateral
+            // apparent area pi H^2 / 4, times (a.V) V_perp.
+            let potential = -0.5
+                * rho
+                * self.head_potential
+                * std::f64::consts::FRAC_PI_2
+                * h
+                * h
+                * v_axial
+                * v_perp;
+            let f = quad(self.head_cross_flow, side_area, rho, v_perp)
+                + quad(self.body_axial, head.area_m2, rho, va)
+                + potential;
             sink("head_resistive", Wrench::at_point(f, k.position_m));
         }
         if self.body_cross_flow == 0.0 && self.body_axial == 0.0 {
@@ -154,18 +242,38 @@ impl Resistive {
         } else {
             &self.strip_geometry
         };
-        let mut w_body = Wrench::zero();
-        for &[x, h_dx, b_dx, p_dx] in geometry {
-            let r = Vec3::new(x, 0.0, 0.0);
-            let v = body.point_velocity(&r, &Vec3::zeros());
-            let perp = v.y.hypot(v.z);
-            let f = Vec3::new(
-                -0.5 * rho * self.body_axial * p_dx * v.x.abs() * v.x,
-                -0.5 * rho * self.body_cross_flow * h_dx * perp * v.y,
-                -0.5 * rho * self.body_cross_flow * b_dx * perp * v.z,
-            );
-            w_body += Wrench::at_point(f, r);
+        // A strip at (x, 0, 0) moves at v + omega x (x, 0, 0) = (v_x, v_y + omega_z x,
+        // v_z - omega_y x); its moment (x, 0, 0) x f = (0, -x f_z, x f_y). Written out in
+        // scalars: this loop runs 20 times per force evaluation.
+        let (v0, w) = (body.linear_velocity_m_s, body.angular_velocity_rad_s);
+        let (k_axial, k_cross) = (
+            -0.5 * rho * self.body_axial,
+            -0.5 * rho * self.body_cross_flow,
+        );
+        let (mut fx, mut fy, mut fz, mut my, mut mz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let planar = v0.z == 0.0 && w.y == 0.0 && self.strip_moments.len() == geometry.len() + 1;
+        if planar {
+            (fy, mz) = self.planar_cross_flow(k_cross, v0.y, w.z);
+            fx = k_axial * self.strip_moments[geometry.len()][5];
         }
+        for &[x, h_dx, b_dx, p_dx] in if planar { &[][..] } else { geometry } {
+            let vy = v0.y + w.z * x;
+            let vz = v0.z - w.y * x;
+            // sqrt rather than hypot: the components are velocities, far from overflow.
+            let perp = (vy * vy + vz * vz).sqrt();
+            let f_y = k_cross * h_dx * perp * vy;
+            let f_z = k_cross * b_dx * perp * vz;
+            fx += k_axial * p_dx;
+            fy += f_y;
+            fz += f_z;
+            my -= x * f_z;
+            mz += x * f_y;
+        }
+        // The axial friction is the same on every strip: sum_k P_k dx |v_x| v_x.
+        let w_body = Wrench {
+            force: Vec3::new(fx * v0.x.abs() * v0.x, fy, fz),
+            torque: Vec3::new(0.0, my, mz),
+        };
         sink("body_resistive", w_body);
     }
 }

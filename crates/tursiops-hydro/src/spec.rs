@@ -101,6 +101,10 @@ pub struct ResistiveSpec {
     /// Cross-flow drag coefficient of the head (default: the body's).
     #[serde(default)]
     pub head_cross_flow_coefficient: Option<f64>,
+    /// Multiple of the slender-body normal force of the inclined head (Allen and Perkins
+    /// 1951; default 0: off, 1: the theory).
+    #[serde(default)]
+    pub head_potential_factor: f64,
 }
 
 /// Keys of a `type = "lighthill"` component.
@@ -314,6 +318,11 @@ impl ModelSpec {
                             "body_axial_friction_coefficient",
                             r.body_axial_friction_coefficient,
                         ),
+                        (
+                            "head_cross_flow_coefficient",
+                            r.head_cross_flow_coefficient.unwrap_or(0.0),
+                        ),
+                        ("head_potential_factor", r.head_potential_factor),
                     ] {
                         if !(v.is_finite() && v >= 0.0) {
                             return Err(self.invalid(
@@ -341,7 +350,9 @@ impl ModelSpec {
                         head_cross_flow: r
                             .head_cross_flow_coefficient
                             .unwrap_or(r.body_cross_flow_coefficient),
+                        head_potential: r.head_potential_factor,
                         strip_geometry: Vec::new(),
+                        strip_moments: Vec::new(),
                     };
                     if let Some(robot) = robot {
                         resistive.prepare(robot);

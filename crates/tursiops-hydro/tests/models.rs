@@ -386,3 +386,93 @@ fn lighthill_trailing_edge_force_by_hand() {
     let f = trailing_edge_force(241.0, &Vec3::new(0.3, 0.0, 0.1), &Vec3::x(), &Vec3::z());
     assert!((f - Vec3::new(1.205, 0.0, -7.23)).norm() < 1e-12, "{f:?}");
 }
+
+proptest! {
+    /// The closed-form planar sum of the body strips (prefix sums of `h x^m`, prepared)
+    /// equals the strip-by-strip sum (unprepared), wherever the sway velocity's zero
+    /// crossing falls along the body, including pure sway and pure yaw.
+    #[test]
+    fn planar_strip_sums_in_closed_form_equal_the_strip_loop(
+        u in -0.5f64..0.5,
+        v in prop_oneof![Just(0.0), -0.3f64..0.3],
+        r in prop_oneof![Just(0.0), -2.0f64..2.0],
+        strips in 1usize..40,
+    ) {
+        let robot = Robot::dolphin().unwrap();
+        let kin = Kinematics::new(&robot);
+        let body = BodyState {
+            linear_velocity_m_s: Vec3::new(u, v, 0.0),
+            angular_velocity_rad_s: Vec3::new(0.0, 0.0, r),
+            ..BodyState::default()
+        };
+        let input = ForceInput { robot: &robot, kinematics: &kin, body: &body, time_s: 0.0 };
+        let loop_sum = tursiops_hydro::Resistive {
+            strips,
+            body_axial: 0.004,
+            ..tursiops_hydro::Resistive::default()
+        };
+        let mut closed = loop_sum.clone();
+        closed.prepare(&robot);
+        prop_assert!(!closed.strip_moments.is_empty());
+        let a = component(&loop_sum, &input, "body_resistive");
+        let b = component(&closed, &input, "body_resistive");
+        let scale = 1e-12 * (1.0 + a.force.norm() + a.torque.norm());
+        prop_assert!((a.force - b.force).norm() < scale, "{:?} vs {:?}", a.force, b.force);
+        prop_assert!((a.torque - b.torque).norm() < scale, "{:?} vs {:?}", a.torque, b.torque);
+    }
+}
+
+/// Allen and Perkins's potential normal force on the head (resistive
+/// `head_potential_factor`), by hand: the head straight, the body moving at 0.3 m/s at
+/// 10 deg of sideslip. `F = -1/2 rho (pi H^2 / 2) (a.V) V_perp`, of magnitude
+/// `1/2 rho |V|^2 (pi H^2 / 2) sin(alpha) cos(alpha)`, normal to the head's axis and
+/// against the cross-flow; reversed with the axial flow; zero at rest.
+#[test]
+fn head_potential_normal_force_matches_allen_and_perkins_by_hand() {
+    let robot = Robot::dolphin().unwrap();
+    let kin = Kinematics::new(&robot);
+    let model = tursiops_hydro::Resistive {
+        fin_normal: 0.0,
+        fin_tangential: 0.0,
+        body_cross_flow: 0.0,
+        body_axial: 0.0,
+        head_cross_flow: 0.0,
+        head_potential: 1.0,
+        ..tursiops_hydro::Resistive::default()
+    };
+    let (speed, alpha) = (0.3_f64, 10.0_f64.to_radians());
+    let h = 0.236;
+    let magnitude = 0.5 * 1000.0 * speed * speed * (PI * h * h / 2.0) * alpha.sin() * alpha.cos();
+    for (sign, label) in [(1.0, "forward"), (-1.0, "backward")] {
+        let body = BodyState {
+            linear_velocity_m_s: Vec3::new(sign * speed * alpha.cos(), speed * alpha.sin(), 0.0),
+            ..BodyState::default()
+        };
+        let input = ForceInput {
+            robot: &robot,
+            kinematics: &kin,
+            body: &body,
+            time_s: 0.0,
+        };
+        let w = component(&model, &input, "head_resistive");
+        // Sliding to the left (+y) while moving forward pushes the head to the right;
+        // moving backward, to the left.
+        let want = Vec3::new(0.0, -sign * magnitude, 0.0);
+        assert!(
+            (w.force - want).norm() < 1e-12,
+            "{label}: {:?} vs {want:?}",
+            w.force
+        );
+    }
+    let rest = BodyState::default();
+    let input = ForceInput {
+        robot: &robot,
+        kinematics: &kin,
+        body: &rest,
+        time_s: 0.0,
+    };
+    assert_eq!(
+        component(&model, &input, "head_resistive").force,
+        Vec3::zeros()
+    );
+}
