@@ -210,6 +210,11 @@ pub struct Setup {
     pub rtol: f64,
     /// Fixed averaging window, s, or `None` for the steady-state detector.
     pub window_s: Option<f64>,
+    /// Exponent p of the norm calibration minimises, `sum |e_i|^p` over the relative
+    /// errors (default 2: least squares). A larger p weighs the worst numbers more, towards
+    /// the minimax fit that a bound on every error asks for; the standard errors then
+    /// describe that objective's curvature, not a least-squares variance.
+    pub norm_exponent: f64,
 }
 
 impl Setup {
@@ -222,6 +227,7 @@ impl Setup {
             duration_s: 300.0,
             rtol: 1e-7,
             window_s: None,
+            norm_exponent: 2.0,
         }
     }
 
@@ -543,11 +549,53 @@ fn objective(setup: &Setup, reference: &Reference) -> Result<(Vec<f64>, Vec<f64>
 }
 
 /// The objective as one vector, and how many of its entries are the reported numbers.
+///
+/// With a norm exponent p other than 2 the reported numbers' entries are
+/// `sgn(e) |e|^(p/2)`, so that their sum of squares is `sum |e|^p`; [`relative_errors`]
+/// undoes it.
 fn stacked(setup: &Setup, reference: &Reference) -> Result<(Vec<f64>, usize), Error> {
     let (mut r, trends) = objective(setup, reference)?;
     let n = r.len();
+    for e in &mut r {
+        *e = signed_power(*e, setup.norm_exponent / 2.0);
+    }
     r.extend(trends);
     Ok((r, n))
+}
+
+/// `sgn(e) |e|^q`, exact for q = 1.
+fn signed_power(e: f64, q: f64) -> f64 {
+    if q == 1.0 {
+        e
+    } else {
+        e.signum() * e.abs().powf(q)
+    }
+}
+
+/// The relative errors behind the first `n` entries of a [`stacked`] objective.
+fn relative_errors(setup: &Setup, r: &[f64], n: usize) -> Vec<f64> {
+    r[..n]
+        .iter()
+        .map(|e| signed_power(*e, 2.0 / setup.norm_exponent))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::signed_power;
+
+    /// The L^p objective's entries square to |e|^p and map back to the errors.
+    #[test]
+    fn norm_entries_square_to_the_pth_power_and_invert() {
+        for p in [2.0, 4.0, 6.0] {
+            for e in [-0.3, -0.01, 0.0, 0.05, 0.25] {
+                let s = signed_power(e, p / 2.0);
+                assert!((s * s - f64::abs(e).powf(p)).abs() < 1e-15);
+                assert!((signed_power(s, 2.0 / p) - e).abs() < 1e-15);
+                assert!(s * e >= 0.0, "sign kept");
+            }
+        }
+    }
 }
 
 /// What a calibration found.
@@ -739,7 +787,7 @@ pub fn calibrate(
             lambda *= 4.0;
         }
         apply(setup, &x)?;
-        progress(iterations, rms(&r[..numbers]));
+        progress(iterations, rms(&relative_errors(setup, &r, numbers)));
         if !improved {
             stop = if descended {
                 StopReason::Converged
@@ -818,8 +866,8 @@ pub fn calibrate(
         values,
         std_errors,
         correlation,
-        rms: rms(&r[..numbers]),
-        residuals: r[..numbers].to_vec(),
+        rms: rms(&relative_errors(setup, &r, numbers)),
+        residuals: relative_errors(setup, &r, numbers),
         iterations,
         stop,
         unidentifiable,
@@ -855,7 +903,12 @@ pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &st
     prov.insert(
         "method".into(),
         toml::Value::String(format!(
-            "Levenberg-Marquardt on relative errors and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
+            "Levenberg-Marquardt on relative errors{} and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
+            if setup.norm_exponent == 2.0 {
+                String::new()
+            } else {
+                format!(" in the L^{} norm", setup.norm_exponent)
+            },
             setup.window_s.unwrap_or(setup.duration_s),
             setup.duration_s
         )),

@@ -95,6 +95,10 @@ pub struct CalibrateArgs {
         allow_negative_numbers = true
     )]
     pub duration_s: f64,
+    /// Exponent p of the norm minimised, `sum |e|^p` over the relative errors (2: least
+    /// squares; larger p weighs the worst numbers more, towards a minimax fit).
+    #[arg(long = "norm", value_name = "P", default_value_t = 2.0)]
+    pub norm_exponent: f64,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

@@ -319,7 +319,7 @@ pub(crate) fn oscillation(
             stroke_time_s: f64::INFINITY,
         };
     }
-    let (sin, cos) = phase.sin_cos();
+    let (sin, cos) = tursiops_robot::sin_cos(phase);
     JointMotion {
         angle_rad: s * (amplitude * sin + bias),
         rate_rad_s: ds * (amplitude * sin + bias) + s * amplitude * omega * cos,

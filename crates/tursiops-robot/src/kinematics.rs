@@ -168,7 +168,7 @@ struct JointData {
 /// Rodrigues' rotation matrix about the unit `axis` by `angle`.
 #[inline]
 fn rotation(axis: &Vec3, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = crate::sin_cos(angle);
     let t = 1.0 - c;
     let (x, y, z) = (axis.x, axis.y, axis.z);
     Matrix3::new(

@@ -18,6 +18,7 @@ mod geometry;
 mod kinematics;
 mod robot;
 mod spec;
+mod trig;
 
 pub use error::RobotError;
 pub use geometry::{CollisionShape, GeometrySummary};
@@ -26,6 +27,7 @@ pub use robot::{
     AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot,
     Side, Surface, SurfaceRole,
 };
+pub use trig::sin_cos;
 
 /// Three-vector of `f64` (nalgebra), the type of every position, velocity and force here.
 pub type Vec3 = nalgebra::Vector3<f64>;
