@@ -215,6 +215,21 @@ pub struct Setup {
     /// the minimax fit that a bound on every error asks for; the standard errors then
     /// describe that objective's curvature, not a least-squares variance.
     pub norm_exponent: f64,
+    /// The minimiser calibration uses (default Levenberg-Marquardt).
+    pub method: Method,
+}
+
+/// How [`calibrate`] minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Bounded Levenberg-Marquardt on a forward-difference Jacobian (default).
+    #[default]
+    LevenbergMarquardt,
+    /// Nelder and Mead's simplex (Computer Journal 7, 1965), derivative-free, bounds by
+    /// projection; for costs that are not smooth (a turn that jumps between steady
+    /// states, a norm exponent far from 2). One iteration is one simplex move (one to
+    /// `n + 2` simulations of the reference).
+    NelderMead,
 }
 
 impl Setup {
@@ -228,6 +243,7 @@ impl Setup {
             rtol: 1e-7,
             window_s: None,
             norm_exponent: 2.0,
+            method: Method::default(),
         }
     }
 
@@ -743,9 +759,95 @@ pub fn calibrate(
         apply(setup, x)?;
         Ok(j)
     };
-    let mut j = jacobian(setup, &x, &r)?;
     let mut stop = StopReason::IterationLimit;
-    while iterations < max_iterations {
+    if setup.method == Method::NelderMead {
+        let eval = |setup: &mut Setup, x: &mut Vec<f64>| -> Result<(f64, Vec<f64>), Error> {
+            clamp(x);
+            apply(setup, x)?;
+            // An infeasible point (beyond a joint limit, diverging) is infinitely bad.
+            Ok(match stacked(setup, reference) {
+                Ok((r, _)) => (r.iter().map(|v| v * v).sum(), r),
+                Err(_) => (f64::INFINITY, Vec::new()),
+            })
+        };
+        // The start and one vertex 10% along each parameter (its start value is 1 in
+        // these scaled coordinates), stepping inward where that leaves the bounds.
+        let mut simplex: Vec<(Vec<f64>, f64, Vec<f64>)> = vec![(x.clone(), cost, r.clone())];
+        for k in 0..np {
+            let mut v = x.clone();
+            v[k] += 0.1;
+            clamp(&mut v);
+            if (v[k] - x[k]).abs() < 1e-12 {
+                v[k] = x[k] - 0.1;
+            }
+            let (c, rv) = eval(setup, &mut v)?;
+            simplex.push((v, c, rv));
+        }
+        let centroid = |simplex: &[(Vec<f64>, f64, Vec<f64>)]| -> Vec<f64> {
+            (0..np)
+                .map(|k| simplex[..np].iter().map(|v| v.0[k]).sum::<f64>() / np as f64)
+                .collect()
+        };
+        let along = |c: &[f64], worst: &[f64], t: f64| -> Vec<f64> {
+            c.iter().zip(worst).map(|(c, w)| c + t * (c - w)).collect()
+        };
+        while iterations < max_iterations {
+            iterations += 1;
+            simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+            let (best, worst) = (simplex[0].1, simplex[np].1);
+            let size = (1..=np)
+                .flat_map(|i| (0..np).map(move |k| (i, k)))
+                .map(|(i, k)| (simplex[i].0[k] - simplex[0].0[k]).abs())
+                .fold(0.0, f64::max);
+            if (worst - best) <= 1e-10 * best.max(1e-30) && size < 1e-6 {
+                stop = StopReason::Converged;
+                break;
+            }
+            let c = centroid(&simplex);
+            // Reflection, expansion, contraction (outside or inside), shrink: Nelder and
+            // Mead (1965) with the standard coefficients 1, 2, 1/2, 1/2.
+            let mut xr = along(&c, &simplex[np].0, 1.0);
+            let (fr, rr) = eval(setup, &mut xr)?;
+            if fr < simplex[0].1 {
+                let mut xe = along(&c, &simplex[np].0, 2.0);
+                let (fe, re) = eval(setup, &mut xe)?;
+                simplex[np] = if fe < fr { (xe, fe, re) } else { (xr, fr, rr) };
+            } else if fr < simplex[np - 1].1 {
+                simplex[np] = (xr, fr, rr);
+            } else {
+                let t = if fr < simplex[np].1 { 0.5 } else { -0.5 };
+                let mut xc = along(&c, &simplex[np].0, t);
+                let (fc, rc) = eval(setup, &mut xc)?;
+                if fc < fr.min(simplex[np].1) {
+                    simplex[np] = (xc, fc, rc);
+                } else {
+                    let x0 = simplex[0].0.clone();
+                    for vertex in simplex.iter_mut().skip(1) {
+                        let mut v: Vec<f64> = x0
+                            .iter()
+                            .zip(&vertex.0)
+                            .map(|(a, b)| a + 0.5 * (b - a))
+                            .collect();
+                        let (f, rv) = eval(setup, &mut v)?;
+                        *vertex = (v, f, rv);
+                    }
+                }
+            }
+            simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+            progress(
+                iterations,
+                rms(&relative_errors(setup, &simplex[0].2, numbers)),
+            );
+        }
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let (xb, cb, rb) = simplex.swap_remove(0);
+        x = xb;
+        cost = cb;
+        r = rb;
+        apply(setup, &x)?;
+    }
+    let mut j = jacobian(setup, &x, &r)?;
+    while setup.method == Method::LevenbergMarquardt && iterations < max_iterations {
         iterations += 1;
         // Normal equations (J^T J + lambda diag(J^T J)) dx = -J^T r.
         let jtj = j.transpose() * &j;
@@ -903,7 +1005,11 @@ pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &st
     prov.insert(
         "method".into(),
         toml::Value::String(format!(
-            "Levenberg-Marquardt on relative errors{} and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
+            "{} on relative errors{} and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
+            match setup.method {
+                Method::LevenbergMarquardt => "Levenberg-Marquardt",
+                Method::NelderMead => "Nelder-Mead",
+            },
             if setup.norm_exponent == 2.0 {
                 String::new()
             } else {

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use tursiops::Robot;
-use tursiops::calibrate::{Setup, calibrate};
+use tursiops::calibrate::{Method, Setup, calibrate};
 use tursiops::gait::Pattern;
 use tursiops::hydro::ModelSpec;
 use tursiops::reference::{Point, Reference};
@@ -45,6 +45,16 @@ fn synthetic(truth: &Setup) -> Reference {
 
 #[test]
 fn calibrate_recovers_known_parameters() {
+    recovers_known_parameters(Method::LevenbergMarquardt, 2.0, 30);
+}
+
+/// The derivative-free minimiser, on the L^4 norm, recovers them too.
+#[test]
+fn nelder_mead_recovers_known_parameters() {
+    recovers_known_parameters(Method::NelderMead, 4.0, 120);
+}
+
+fn recovers_known_parameters(method: Method, norm: f64, iterations: usize) {
     let names = [
         "moment_damping_yaw".to_string(),
         "head_cross_flow_coefficient".to_string(),
@@ -60,10 +70,12 @@ fn calibrate_recovers_known_parameters() {
     }
     let data = synthetic(&truth);
     let mut start = truth.clone();
+    start.method = method;
+    start.norm_exponent = norm;
     for (n, v) in names.iter().zip(&want) {
         start.set(n, v * 1.3).unwrap();
     }
-    let cal = calibrate(&mut start, &data, &names, 30, &mut |_, _| {}).unwrap();
+    let cal = calibrate(&mut start, &data, &names, iterations, &mut |_, _| {}).unwrap();
     for (k, n) in names.iter().enumerate() {
         let rel = (cal.values[k] - want[k]).abs() / want[k];
         assert!(

@@ -99,6 +99,11 @@ pub struct CalibrateArgs {
     /// squares; larger p weighs the worst numbers more, towards a minimax fit).
     #[arg(long = "norm", value_name = "P", default_value_t = 2.0)]
     pub norm_exponent: f64,
+    /// Minimiser: `lm` (Levenberg-Marquardt, default) or `nelder-mead` (derivative-free,
+    /// for costs that are not smooth; `--iterations` then counts simplex moves, of which
+    /// a fit needs a few hundred).
+    #[arg(long, value_name = "M", default_value = "lm", value_parser = ["lm", "nelder-mead"])]
+    pub method: String,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use serde_json::json;
-use tursiops::calibrate::{Setup, calibrate as fit, calibrated_model, validate as check};
+use tursiops::calibrate::{Method, Setup, calibrate as fit, calibrated_model, validate as check};
 use tursiops::reference::Reference;
 
 use crate::args::{CalibrateArgs, ValidateArgs};
@@ -179,6 +179,11 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     setup.duration_s = a.duration_s;
     setup.window_s = Some(0.4 * a.duration_s);
     setup.norm_exponent = a.norm_exponent;
+    setup.method = if a.method == "nelder-mead" {
+        Method::NelderMead
+    } else {
+        Method::LevenbergMarquardt
+    };
     let free: Vec<String> = a
         .free
         .split(',')
