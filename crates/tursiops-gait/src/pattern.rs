@@ -419,9 +419,6 @@ impl PatternGait {
         };
         let swing = [left_right_swing[inner], left_right_swing[outer]];
         let flap = [left_right_flap[inner], left_right_flap[outer]];
-        let limit_check = |id: JointId, what: &str, lo_val: f64, hi_val: f64| {
-            check_limits(&robot.joints()[id.0], what, [lo_val, hi_val])
-        };
         let c = need(caudal, &names.caudal)?;
         // A right turn mirrors the caudal offset only when the joint yaws (its axis is not
         // along y, the normal of the mirror plane).
@@ -435,68 +432,60 @@ impl PatternGait {
         } else {
             1.0
         };
-        let bias = caudal_sign * p.caudal_bias_rad;
-        limit_check(
-            c,
-            "caudal amplitude + bias",
-            bias - p.caudal_amplitude_rad,
-            bias + p.caudal_amplitude_rad,
-        )?;
+        // The joints the pattern needs: the head in III and IV; both flap joints in I and
+        // IV, the swing joints there only when they hold a non-zero posture; both swing
+        // joints in II.
         if p.pattern.uses_head() {
-            let h = need(head_yaw, &names.head_yaw)?;
-            let off = mirror * p.head_offset_rad;
-            limit_check(h, "head offset", off, off)?;
+            need(head_yaw, &names.head_yaw)?;
         }
+        let side = |k: usize| if k == 0 { inner } else { outer };
         match p.pattern {
             Pattern::Flapping | Pattern::HeadAndFins => {
                 for (k, id) in flap.iter().enumerate() {
-                    let name = &names.flap[if k == 0 { inner } else { outer }];
-                    let a =
-                        p.flap_amplitude_rad * if k == 0 { 1.0 } else { p.outer_amplitude_ratio };
-                    limit_check(need(*id, name)?, "flap amplitude", -a, a)?;
+                    need(*id, &names.flap[side(k)])?;
                 }
                 for (k, id) in swing.iter().enumerate() {
                     let b = p.pectoral_posture_rad + if k == 0 { p.swing_bias_rad } else { 0.0 };
                     if b != 0.0 {
-                        let name = &names.swing[if k == 0 { inner } else { outer }];
-                        limit_check(need(*id, name)?, "pectoral posture + swing bias", b, b)?;
+                        need(*id, &names.swing[side(k)])?;
                     }
                 }
             }
             Pattern::Swinging => {
                 for (k, id) in swing.iter().enumerate() {
-                    let name = &names.swing[if k == 0 { inner } else { outer }];
-                    let (a, b) = if k == 0 {
-                        (p.swing_amplitude_rad, p.swing_bias_rad)
-                    } else {
-                        (p.swing_amplitude_rad * p.outer_amplitude_ratio, 0.0)
-                    };
-                    let b = b + p.pectoral_posture_rad;
-                    limit_check(
-                        need(*id, name)?,
-                        "swing amplitude + posture + bias",
-                        b - a,
-                        b + a,
-                    )?;
+                    need(*id, &names.swing[side(k)])?;
                 }
             }
-            _ => {}
+            Pattern::Straight | Pattern::HeadOffset => {}
         }
         let period_s = if p.pattern.uses_fins() {
             common_period_s(&[p.caudal_frequency_hz, p.pectoral_frequency_hz])
         } else {
             1.0 / p.caudal_frequency_hz
         };
-        Ok(PatternGait {
+        let gait = PatternGait {
             params: p,
             caudal,
             head_yaw,
             swing,
             flap,
             mirror,
-            caudal_bias: bias,
+            caudal_bias: caudal_sign * p.caudal_bias_rad,
             period_s,
-        })
+        };
+        // Every commanded angle within its joint's limits, read from the same list of
+        // drives that `sample` follows.
+        for (id, drive, what) in gait.drives() {
+            let Some(id) = id else { continue };
+            let range = match drive {
+                Drive::Oscillate {
+                    amplitude, bias, ..
+                } => [bias - amplitude, bias + amplitude],
+                Drive::Offset { angle } => [angle, angle],
+            };
+            check_limits(&robot.joints()[id.0], what, range)?;
+        }
+        Ok(gait)
     }
 
     /// The parameters.
@@ -524,7 +513,8 @@ impl PatternGait {
     /// Every joint the pattern drives and how (at most six; `None` ids are unused
     /// slots). Joints not listed stay at rest. Both [`JointTrajectory::sample`] and
     /// [`JointTrajectory::constant_angle`] read this one list.
-    fn drives(&self) -> [(Option<JointId>, Drive); 6] {
+    /// Each entry carries what it commands, in words, for the limit check's message.
+    fn drives(&self) -> [(Option<JointId>, Drive, &'static str); 6] {
         let p = &self.params;
         let f = p.pectoral_frequency_hz;
         let ratio = p.outer_amplitude_ratio;
@@ -534,7 +524,7 @@ impl PatternGait {
             frequency_hz: f,
             phase_rad,
         };
-        let unused = (None, Drive::Offset { angle: 0.0 });
+        let unused = (None, Drive::Offset { angle: 0.0 }, "");
         let caudal = (
             self.caudal,
             Drive::Oscillate {
@@ -543,6 +533,7 @@ impl PatternGait {
                 frequency_hz: p.caudal_frequency_hz,
                 phase_rad: 0.0,
             },
+            "caudal amplitude + bias",
         );
         let head = if p.pattern.uses_head() {
             (
@@ -550,25 +541,38 @@ impl PatternGait {
                 Drive::Offset {
                     angle: self.mirror * p.head_offset_rad,
                 },
+                "head offset",
             )
         } else {
             unused
         };
         let posture = p.pectoral_posture_rad;
+        let held = "pectoral posture + swing bias";
+        let swung = "swing amplitude + posture + bias";
         let fins = match p.pattern {
             Pattern::Flapping | Pattern::HeadAndFins => [
-                (self.flap[0], osc(p.flap_amplitude_rad, 0.0, 0.0)),
+                (
+                    self.flap[0],
+                    osc(p.flap_amplitude_rad, 0.0, 0.0),
+                    "flap amplitude",
+                ),
                 (
                     self.flap[1],
                     osc(ratio * p.flap_amplitude_rad, 0.0, -p.pectoral_phase_rad),
+                    "flap amplitude",
                 ),
-                (self.swing[0], osc(0.0, posture + p.swing_bias_rad, 0.0)),
-                (self.swing[1], osc(0.0, posture, 0.0)),
+                (
+                    self.swing[0],
+                    osc(0.0, posture + p.swing_bias_rad, 0.0),
+                    held,
+                ),
+                (self.swing[1], osc(0.0, posture, 0.0), held),
             ],
             Pattern::Swinging => [
                 (
                     self.swing[0],
                     osc(p.swing_amplitude_rad, posture + p.swing_bias_rad, 0.0),
+                    swung,
                 ),
                 (
                     self.swing[1],
@@ -577,6 +581,7 @@ impl PatternGait {
                         posture,
                         -p.pectoral_phase_rad,
                     ),
+                    swung,
                 ),
                 unused,
                 unused,
@@ -594,7 +599,7 @@ impl JointTrajectory for PatternGait {
             *m = JointMotion::default();
         }
         let (s, ds) = ramp(t, self.params.ramp_s);
-        for (id, drive) in self.drives() {
+        for (id, drive, _) in self.drives() {
             let Some(slot) = id.and_then(|id| out.get_mut(id.0)) else {
                 continue;
             };
@@ -617,7 +622,7 @@ impl JointTrajectory for PatternGait {
     fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
         let ramp = self.params.ramp_s.max(0.0);
         let mut held = Some((0.0, 0.0));
-        for (id, drive) in self.drives() {
+        for (id, drive, _) in self.drives() {
             if id != Some(joint) {
                 continue;
             }
