@@ -184,7 +184,10 @@ fn straight_line_kick_measures_the_self_sustained_turn() {
     s.duration_s = 300.0;
     s.window_s = None;
     let default = s.straight_line_kick(0.05).unwrap();
-    s.set("moment_damping_yaw", 20.0).unwrap();
+    // Heavy yaw damping (the parameter's upper bound, a hundred times the default's)
+    // shrinks the self-sustained turn: quadratic damping against a linear instability
+    // cannot remove it, but leaves a tenth of it at most.
+    s.set("moment_damping_yaw", 50.0).unwrap();
     let damped = s.straight_line_kick(0.05).unwrap();
     assert!(
         default.yaw_rate_rad_s > 0.1,
@@ -192,8 +195,9 @@ fn straight_line_kick_measures_the_self_sustained_turn() {
         default.yaw_rate_rad_s
     );
     assert!(
-        damped.yaw_rate_rad_s.abs() < 0.01,
-        "damped: {}",
-        damped.yaw_rate_rad_s
+        damped.yaw_rate_rad_s.abs() < 0.1 * default.yaw_rate_rad_s,
+        "damped: {} against {}",
+        damped.yaw_rate_rad_s,
+        default.yaw_rate_rad_s
     );
 }

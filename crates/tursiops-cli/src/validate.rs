@@ -223,9 +223,19 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         write_atomic(
             out,
             format!(
-                "# Written by `tursiops calibrate --data {} --free {}`.\n{text}",
+                "# Written by `tursiops calibrate --data {} --model {}{} --free {} --norm {} --method {} --iterations {} --duration {}`.\n{text}",
                 a.data.display(),
-                a.free
+                a.setup.model,
+                a.setup
+                    .robot
+                    .as_ref()
+                    .map(|r| format!(" --robot {}", r.display()))
+                    .unwrap_or_default(),
+                a.free,
+                a.norm_exponent,
+                a.method,
+                a.iterations,
+                a.duration_s
             )
             .as_bytes(),
             &inputs,
