@@ -190,10 +190,18 @@ impl Resistive {
                 continue;
             }
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
-            let vn = k.normal * k.normal.dot(&v);
-            let vt = v - vn;
-            let f = quad(self.fin_normal, surface.area_m2, rho, vn)
-                + quad(self.fin_tangential, surface.area_m2, rho, vt);
+            // Normal part: |V_n| V_n = (n.V) |n.V| n for the unit normal, no square root.
+            let v_n = k.normal.dot(&v);
+            let mut f =
+                k.normal * (-0.5 * rho * self.fin_normal * surface.area_m2 * v_n * v_n.abs());
+            if self.fin_tangential != 0.0 {
+                f += quad(
+                    self.fin_tangential,
+                    surface.area_m2,
+                    rho,
+                    v - k.normal * v_n,
+                );
+            }
             let name = match (surface.role, surface.side) {
                 (SurfaceRole::Caudal, _) => "caudal_resistive",
                 (SurfaceRole::Pectoral, Some(tursiops_robot::Side::Left)) => {
