@@ -143,7 +143,7 @@ impl Resistive {
             let x0 = -a / b;
             m[..n].partition_point(|row| row[0] < x0)
         };
-        let (lo, hi, total) = (&m[split], &m[split], &m[n]);
+        let (mid, total) = (&m[split], &m[n]);
         let sums = |from: &[f64; 6], to: &[f64; 6]| {
             let s = [
                 to[1] - from[1],
@@ -156,14 +156,11 @@ impl Resistive {
                 a * a * s[1] + 2.0 * a * b * s[2] + b * b * s[3],
             )
         };
-        let (f_lo, m_lo) = sums(&m[0], lo);
-        let (f_hi, m_hi) = sums(hi, total);
+        let (f_lo, m_lo) = sums(&m[0], mid);
+        let (f_hi, m_hi) = sums(mid, total);
         // Below the split v_k < 0 and above it v_k >= 0 when b >= 0; the reverse when b < 0.
-        let below = if b < 0.0 { 1.0 } else { -1.0 };
-        (
-            k * (below * f_lo - below * f_hi),
-            k * (below * m_lo - below * m_hi),
-        )
+        let below = if b < 0.0 { k } else { -k };
+        (below * (f_lo - f_hi), below * (m_lo - m_hi))
     }
 }
 
@@ -263,19 +260,20 @@ impl Resistive {
         if planar {
             (fy, mz) = self.planar_cross_flow(k_cross, v0.y, w.z);
             fx = k_axial * self.strip_moments[geometry.len()][5];
-        }
-        for &[x, h_dx, b_dx, p_dx] in if planar { &[][..] } else { geometry } {
-            let vy = v0.y + w.z * x;
-            let vz = v0.z - w.y * x;
-            // sqrt rather than hypot: the components are velocities, far from overflow.
-            let perp = (vy * vy + vz * vz).sqrt();
-            let f_y = k_cross * h_dx * perp * vy;
-            let f_z = k_cross * b_dx * perp * vz;
-            fx += k_axial * p_dx;
-            fy += f_y;
-            fz += f_z;
-            my -= x * f_z;
-            mz += x * f_y;
+        } else {
+            for &[x, h_dx, b_dx, p_dx] in geometry {
+                let vy = v0.y + w.z * x;
+                let vz = v0.z - w.y * x;
+                // sqrt rather than hypot: the components are velocities, far from overflow.
+                let perp = (vy * vy + vz * vz).sqrt();
+                let f_y = k_cross * h_dx * perp * vy;
+                let f_z = k_cross * b_dx * perp * vz;
+                fx += k_axial * p_dx;
+                fy += f_y;
+                fz += f_z;
+                my -= x * f_z;
+                mz += x * f_y;
+            }
         }
         // The axial friction is the same on every strip: sum_k P_k dx |v_x| v_x.
         let w_body = Wrench {
