@@ -688,6 +688,13 @@ pub fn calibrate(
             reason: "name at least one parameter".into(),
         });
     }
+    if !(setup.norm_exponent.is_finite() && (1.0..=16.0).contains(&setup.norm_exponent)) {
+        return Err(Error::InvalidValue {
+            key: "--norm".into(),
+            value: setup.norm_exponent.to_string(),
+            reason: "must be between 1 and 16".into(),
+        });
+    }
     let params: Vec<&Parameter> = free
         .iter()
         .map(|n| parameter(n))

@@ -172,9 +172,6 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             a.duration_s
         );
     }
-    if !(a.norm_exponent.is_finite() && (1.0..=16.0).contains(&a.norm_exponent)) {
-        bail!("--norm {}: must be between 1 and 16", a.norm_exponent);
-    }
     let mut setup = Setup::new(robot, &spec);
     setup.duration_s = a.duration_s;
     setup.window_s = Some(0.4 * a.duration_s);
