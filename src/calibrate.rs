@@ -668,18 +668,23 @@ impl std::fmt::Display for StopReason {
     }
 }
 
+fn worst(r: &[f64]) -> f64 {
+    r.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
 fn rms(r: &[f64]) -> f64 {
     (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt()
 }
 
 /// Fits the `free` parameters of `setup` to `reference` by bounded Levenberg-Marquardt.
-/// `progress(iteration, rms)` is called after every iteration.
+/// `progress(iteration, rms, worst)` is called after every iteration with the RMS and the
+/// largest magnitude of the relative errors.
 pub fn calibrate(
     setup: &mut Setup,
     reference: &Reference,
     free: &[String],
     max_iterations: usize,
-    progress: &mut dyn FnMut(usize, f64),
+    progress: &mut dyn FnMut(usize, f64, f64),
 ) -> Result<Calibration, Error> {
     if free.is_empty() {
         return Err(Error::InvalidValue {
@@ -801,12 +806,12 @@ pub fn calibrate(
         while iterations < max_iterations {
             iterations += 1;
             simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-            let (best, worst) = (simplex[0].1, simplex[np].1);
+            let (lowest, highest) = (simplex[0].1, simplex[np].1);
             let size = (1..=np)
                 .flat_map(|i| (0..np).map(move |k| (i, k)))
                 .map(|(i, k)| (simplex[i].0[k] - simplex[0].0[k]).abs())
                 .fold(0.0, f64::max);
-            if (worst - best) <= 1e-10 * best.max(1e-30) && size < 1e-6 {
+            if (highest - lowest) <= 1e-10 * lowest.max(1e-30) && size < 1e-6 {
                 stop = StopReason::Converged;
                 break;
             }
@@ -841,10 +846,8 @@ pub fn calibrate(
                 }
             }
             simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-            progress(
-                iterations,
-                rms(&relative_errors(setup, &simplex[0].2, numbers)),
-            );
+            let e = relative_errors(setup, &simplex[0].2, numbers);
+            progress(iterations, rms(&e), worst(&e));
         }
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         let (xb, cb, rb) = simplex.swap_remove(0);
@@ -896,7 +899,8 @@ pub fn calibrate(
             lambda *= 4.0;
         }
         apply(setup, &x)?;
-        progress(iterations, rms(&relative_errors(setup, &r, numbers)));
+        let e = relative_errors(setup, &r, numbers);
+        progress(iterations, rms(&e), worst(&e));
         if !improved {
             stop = if descended {
                 StopReason::Converged

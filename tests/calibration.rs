@@ -75,7 +75,7 @@ fn recovers_known_parameters(method: Method, norm: f64, iterations: usize) {
     for (n, v) in names.iter().zip(&want) {
         start.set(n, v * 1.3).unwrap();
     }
-    let cal = calibrate(&mut start, &data, &names, iterations, &mut |_, _| {}).unwrap();
+    let cal = calibrate(&mut start, &data, &names, iterations, &mut |_, _, _| {}).unwrap();
     for (k, n) in names.iter().enumerate() {
         let rel = (cal.values[k] - want[k]).abs() / want[k];
         assert!(
@@ -99,7 +99,7 @@ fn a_parameter_the_data_cannot_see_is_reported() {
         "pectoral_phase_deg".to_string(),
         "head_cross_flow_coefficient".to_string(),
     ];
-    let cal = calibrate(&mut start, &data, &names, 3, &mut |_, _| {}).unwrap();
+    let cal = calibrate(&mut start, &data, &names, 3, &mut |_, _, _| {}).unwrap();
     assert!(
         cal.unidentifiable
             .iter()

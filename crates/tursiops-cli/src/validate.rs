@@ -196,9 +196,11 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         &reference,
         &free,
         a.iterations,
-        &mut |k, rms| {
+        &mut |k, rms, worst| {
             if tty || !a.json {
-                eprintln!("tursiops: calibrate: iteration {k}: RMS relative error {rms:.4}");
+                eprintln!(
+                    "tursiops: calibrate: iteration {k}: RMS relative error {rms:.4}, worst {worst:.4}"
+                );
             }
         },
     )?;
@@ -252,11 +254,12 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         );
     } else {
         println!(
-            "fitted {} parameters to {} in {} iterations: RMS relative error {:.4}",
+            "fitted {} parameters to {} in {} iterations: RMS relative error {:.4}, worst {:.4}",
             cal.names.len(),
             a.data.display(),
             cal.iterations,
-            cal.rms
+            cal.rms,
+            cal.residuals.iter().fold(0.0f64, |m, e| m.max(e.abs()))
         );
         println!("  stopped: {}", cal.stop);
         for (k, n) in cal.names.iter().enumerate() {
