@@ -166,6 +166,10 @@ impl Resistive {
 
 #[inline]
 fn quad(c: f64, area: f64, rho: f64, v: Vec3) -> Vec3 {
+    // A zero coefficient (the default model's axial friction, say) costs no square root.
+    if c == 0.0 {
+        return Vec3::zeros();
+    }
     -0.5 * rho * c * area * v.norm() * v
 }
 
