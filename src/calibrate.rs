@@ -632,7 +632,10 @@ pub struct Calibration {
     pub residuals: Vec<f64>,
     /// RMS of the final residuals.
     pub rms: f64,
-    /// Levenberg-Marquardt iterations taken.
+    /// Largest magnitude of the final residuals (the number a bound on every error
+    /// judges).
+    pub worst: f64,
+    /// Iterations taken (Levenberg-Marquardt steps or simplex moves).
     pub iterations: usize,
     /// Why the iteration stopped.
     pub stop: StopReason,
@@ -672,8 +675,13 @@ fn worst(r: &[f64]) -> f64 {
     r.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
+/// The cost both minimisers reduce: the sum of squares of the stacked objective.
+fn sum_of_squares(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum()
+}
+
 fn rms(r: &[f64]) -> f64 {
-    (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt()
+    (sum_of_squares(r) / r.len().max(1) as f64).sqrt()
 }
 
 /// Fits the `free` parameters of `setup` to `reference` by bounded Levenberg-Marquardt.
@@ -737,7 +745,7 @@ pub fn calibrate(
     // Reported numbers first, then the trend penalties (zero when the trends hold).
     let (mut r, numbers) = stacked(setup, reference)?;
     let nr = r.len();
-    let mut cost = r.iter().map(|v| v * v).sum::<f64>();
+    let mut cost = sum_of_squares(&r);
     let mut lambda = 1e-2;
     let mut iterations = 0;
     let jacobian = |setup: &mut Setup, x: &[f64], r: &[f64]| -> Result<Mat<f64>, Error> {
@@ -778,7 +786,7 @@ pub fn calibrate(
             apply(setup, x)?;
             // An infeasible point (beyond a joint limit, diverging) is infinitely bad.
             Ok(match stacked(setup, reference) {
-                Ok((r, _)) => (r.iter().map(|v| v * v).sum(), r),
+                Ok((r, _)) => (sum_of_squares(&r), r),
                 Err(_) => (f64::INFINITY, Vec::new()),
             })
         };
@@ -803,9 +811,10 @@ pub fn calibrate(
         let along = |c: &[f64], worst: &[f64], t: f64| -> Vec<f64> {
             c.iter().zip(worst).map(|(c, w)| c + t * (c - w)).collect()
         };
+        // Kept sorted by cost, best first: here and at the end of every move.
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         while iterations < max_iterations {
             iterations += 1;
-            simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
             let (lowest, highest) = (simplex[0].1, simplex[np].1);
             let size = (1..=np)
                 .flat_map(|i| (0..np).map(move |k| (i, k)))
@@ -849,7 +858,6 @@ pub fn calibrate(
             let e = relative_errors(setup, &simplex[0].2, numbers);
             progress(iterations, rms(&e), worst(&e));
         }
-        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         let (xb, cb, rb) = simplex.swap_remove(0);
         x = xb;
         cost = cb;
@@ -885,7 +893,7 @@ pub fn calibrate(
                 lambda *= 4.0;
                 continue;
             };
-            let cn = rn.iter().map(|v| v * v).sum::<f64>();
+            let cn = sum_of_squares(&rn);
             if cn < cost {
                 let small = (cost - cn) < 1e-10 * cost.max(1e-30);
                 x = xn;
@@ -973,14 +981,16 @@ pub fn calibrate(
         .iter()
         .map(|n| setup.get(n))
         .collect::<Result<_, _>>()?;
+    let residuals = relative_errors(setup, &r, numbers);
     Ok(Calibration {
         names: free.to_vec(),
         initial,
         values,
         std_errors,
         correlation,
-        rms: rms(&relative_errors(setup, &r, numbers)),
-        residuals: relative_errors(setup, &r, numbers),
+        rms: rms(&residuals),
+        worst: worst(&residuals),
+        residuals,
         iterations,
         stop,
         unidentifiable,

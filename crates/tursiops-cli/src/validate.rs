@@ -247,7 +247,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 "free": cal.names, "initial": cal.initial, "values": cal.values,
                 "std_errors": cal.std_errors.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
                 "correlation": cal.correlation.iter().map(|r| r.iter().map(|v| finite(*v)).collect::<Vec<_>>()).collect::<Vec<_>>(),
-                "residuals": cal.residuals, "rms_relative_error": cal.rms, "iterations": cal.iterations,
+                "residuals": cal.residuals, "rms_relative_error": cal.rms, "worst_relative_error": cal.worst, "iterations": cal.iterations,
                 "stop": cal.stop.to_string(),
                 "unidentifiable": cal.unidentifiable,
             }))?
@@ -259,7 +259,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             a.data.display(),
             cal.iterations,
             cal.rms,
-            cal.residuals.iter().fold(0.0f64, |m, e| m.max(e.abs()))
+            cal.worst
         );
         println!("  stopped: {}", cal.stop);
         for (k, n) in cal.names.iter().enumerate() {
