@@ -123,6 +123,21 @@ pub const PARAMETERS: &[Parameter] = &[
         lower: 0.0,
         upper: 5.0,
     },
+    // Skin friction of a fin along its own plane (Hoerner 1965: a smooth plate at
+    // Re ~ 1e5, 0.004-0.01 per side) and of the body along its axis, on the wetted area;
+    // bounded well above turbulent friction so that a fit cannot hide a pressure drag.
+    Parameter {
+        name: "fin_tangential_drag_coefficient",
+        location: "resistive fin_tangential_drag_coefficient",
+        lower: 0.0,
+        upper: 0.2,
+    },
+    Parameter {
+        name: "body_axial_friction_coefficient",
+        location: "resistive body_axial_friction_coefficient",
+        lower: 0.0,
+        upper: 0.05,
+    },
     // Cross-flow drag coefficients of bluff sections lie within 0-2 (Hoerner 1965: a
     // circular cylinder about 1.2, a flat plate broadside 2.0); a wider bound let a fit
     // put 18.6 on the head, fitting numbers with an unphysical force.

@@ -35,8 +35,8 @@ pub use lighthill::{Lighthill, trailing_edge_force};
 pub use model::{BodyState, Composite, ForceInput, ForceModel, Wrench};
 pub use munk::MunkRelief;
 pub use quasi_steady::{
-    HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime, drag_coefficient,
-    pow_three_fifths, wagner_factor,
+    HeadVelocity, LiftInflow, LiftLaw, PreparedConstants, PressureLaw, QuasiSteady, WagnerTime,
+    drag_coefficient, pow_three_fifths, wagner_factor,
 };
 pub use resistive::Resistive;
 pub use spec::{ComponentSpec, ModelSpec};

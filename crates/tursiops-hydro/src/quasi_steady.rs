@@ -3,7 +3,7 @@
 //! head and the body are bluff bodies; forces act at the element centroids and their
 //! moments are `r x F` about the centre of mass (eqs. 17, 26, 29).
 
-use tursiops_robot::{ElementKinematics, Side, Surface, SurfaceRole, Vec3};
+use tursiops_robot::{ElementKinematics, Robot, Side, Surface, SurfaceRole, Vec3};
 
 use crate::model::{ForceInput, ForceModel, Wrench};
 
@@ -96,6 +96,107 @@ pub struct QuasiSteady {
     /// `C_Di = C_L^2 / (pi AR e)` along the inflow (Prandtl's lifting-line result); 0 (the
     /// paper) leaves it out.
     pub induced_drag_efficiency: f64,
+    /// The robot's constants, precomputed by [`QuasiSteady::prepare`]; computed per
+    /// evaluation when empty (the default) or when they do not match the robot
+    /// evaluated. Opaque: leave it at its default and call `prepare`.
+    pub prepared: PreparedConstants,
+}
+
+/// The constants of one drag or lift element that depend only on the robot and the fluid:
+/// what every evaluation would otherwise divide again. `key` holds the inputs they came
+/// from, so that a table prepared for one robot is never used for another.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ElementConstants {
+    /// `(area, Reynolds length, chord, aspect ratio)` of the element.
+    key: [f64; 4],
+    /// The drag law's factor, `1/2 rho S 15.4 (nu/l)^0.4`: the drag is
+    /// `-factor |V|^0.6 V` (eqs. 9, 23, 28, 32; see [`drag_coefficient`]).
+    drag: f64,
+    /// `1/2 rho S`, the dynamic pressure's factor.
+    half_rho_area: f64,
+    /// Helmbold's `AR / (AR + 2)`.
+    helmbold: f64,
+    /// `2 / c`, semichords per metre (eq. 20).
+    semichords_per_m: f64,
+    /// `1 / (pi AR)` (induced drag).
+    inv_pi_ar: f64,
+}
+
+impl ElementConstants {
+    #[inline]
+    fn new(area: f64, reynolds_length: f64, chord: f64, ar: f64, rho: f64, nu: f64) -> Self {
+        ElementConstants {
+            key: [area, reynolds_length, chord, ar],
+            // 1/2 rho S 15.4 (nu/l) (l/nu)^0.6, the factor of |V|^0.6 in drag_coefficient.
+            drag: drag_coefficient(rho, area, reynolds_length, nu, 1.0),
+            half_rho_area: 0.5 * rho * area,
+            helmbold: ar / (ar + 2.0),
+            semichords_per_m: 2.0 / chord,
+            inv_pi_ar: 1.0 / (std::f64::consts::PI * ar),
+        }
+    }
+
+    #[inline]
+    fn of_surface(s: &Surface, rho: f64, nu: f64) -> Self {
+        ElementConstants::new(
+            s.area_m2,
+            s.reynolds_length_m,
+            s.chord_m,
+            s.aspect_ratio,
+            rho,
+            nu,
+        )
+    }
+
+    #[inline]
+    fn matches(&self, area: f64, reynolds_length: f64, chord: f64, ar: f64) -> bool {
+        // Non-short-circuiting: four compares and no branches (a slice compare cost more
+        // than the divisions it saves).
+        let [a, l, c, r] = self.key;
+        (a == area) & (l == reynolds_length) & (c == chord) & (r == ar)
+    }
+}
+
+/// The drag-law factor of a bluff element (head, body), with the `(area, Reynolds
+/// length)` it came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct BluffConstants {
+    key: [f64; 2],
+    drag: f64,
+}
+
+impl BluffConstants {
+    fn new(area: f64, reynolds_length: f64, rho: f64, nu: f64) -> Self {
+        BluffConstants {
+            key: [area, reynolds_length],
+            drag: drag_coefficient(rho, area, reynolds_length, nu, 1.0),
+        }
+    }
+
+    /// The factor of `|V|^0.6` in the drag, from the table when it matches.
+    #[inline]
+    fn lookup(
+        prepared: Option<&BluffConstants>,
+        area: f64,
+        reynolds_length: f64,
+        rho: f64,
+        nu: f64,
+    ) -> f64 {
+        match prepared {
+            Some(c) if (c.key[0] == area) & (c.key[1] == reynolds_length) => c.drag,
+            _ => drag_coefficient(rho, area, reynolds_length, nu, 1.0),
+        }
+    }
+}
+
+/// The constants of one robot's fins, head and body for one fluid, as
+/// [`QuasiSteady::prepare`] folds them into the model (opaque; the default is empty).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PreparedConstants {
+    fluid: [f64; 2],
+    surfaces: Vec<ElementConstants>,
+    head: Option<BluffConstants>,
+    body: Option<BluffConstants>,
 }
 
 impl Default for QuasiSteady {
@@ -109,6 +210,7 @@ impl Default for QuasiSteady {
             moment_damping_n_m_s2: Vec3::new(0.05, 0.5, 0.5),
             drag_scale: 1.0,
             induced_drag_efficiency: 0.0,
+            prepared: PreparedConstants::default(),
         }
     }
 }
@@ -213,20 +315,44 @@ struct FinForces {
 }
 
 impl QuasiSteady {
+    /// Precomputes the constants of `robot`'s fins, head and body (areas, Reynolds
+    /// lengths, chords, aspect ratios and the fluid folded into the drag and lift
+    /// factors), so that evaluation divides by none of them. Model files built with a
+    /// robot are prepared for it. Evaluating another robot stays correct: each element's
+    /// constants are checked against the robot evaluated and recomputed where they
+    /// differ.
+    pub fn prepare(&mut self, robot: &Robot) {
+        let rho = robot.fluid.density_kg_m3;
+        let nu = robot.fluid.kinematic_viscosity_m2_s;
+        let b = &robot.body;
+        self.prepared = PreparedConstants {
+            fluid: [rho, nu],
+            surfaces: robot
+                .surfaces
+                .iter()
+                .map(|s| ElementConstants::of_surface(s, rho, nu))
+                .collect(),
+            head: robot
+                .head
+                .as_ref()
+                .map(|h| BluffConstants::new(h.area_m2, h.reynolds_length_m, rho, nu)),
+            body: Some(BluffConstants::new(b.wetted_area_m2, b.length_m, rho, nu)),
+        };
+    }
+
     #[inline]
     fn fin(
         &self,
         surface: &Surface,
+        c: &ElementConstants,
         k: &ElementKinematics,
         v: Vec3,
-        rho: f64,
-        nu: f64,
+        inv_e: f64,
     ) -> FinForces {
         let speed = v.norm();
-        let s = surface.area_m2;
-        // Drag opposes the fin's velocity (eqs. 6, 10, 19, 25 corrected).
-        let drag =
-            -drag_coefficient(rho, s, surface.reynolds_length_m, nu, speed) * self.drag_scale * v;
+        // Drag opposes the fin's velocity (eqs. 6, 10, 19, 25 corrected), with the drag
+        // law of eq. 23 (see `drag_coefficient`).
+        let drag = v * (-c.drag * pow_three_fifths(speed) * self.drag_scale);
         // Lift: perpendicular to the inflow, in the plane of n and the inflow, on the
         // pressure side (eqs. 11-14 corrected).
         let inflow = match self.lift_inflow {
@@ -252,7 +378,7 @@ impl QuasiSteady {
                 let wagner = if surface.role == SurfaceRole::Pectoral {
                     match self.wagner_time {
                         WagnerTime::Semichords => {
-                            wagner_factor(2.0 * u * k.stroke_time_s / surface.chord_m)
+                            wagner_factor(c.semichords_per_m * u * k.stroke_time_s)
                         }
                         WagnerTime::Paper => wagner_factor(u * k.stroke_time_s),
                         WagnerTime::Off => 1.0,
@@ -260,17 +386,16 @@ impl QuasiSteady {
                 } else {
                     1.0
                 };
-                let ar = surface.aspect_ratio;
                 let tau = std::f64::consts::TAU;
-                let q = 0.5 * rho * s * u2;
+                let q = c.half_rho_area * u2;
                 // Lift coefficient C_L (eqs. 5, 18, 20 as decided in docs/MODEL.md).
                 let cl = match self.lift_law {
-                    LiftLaw::ThinWing => tau * sin_a * ar / (ar + 2.0) * wagner,
+                    LiftLaw::ThinWing => tau * sin_a * c.helmbold * wagner,
                     LiftLaw::FlatPlate => tau * sin_a * pn * wagner,
                     LiftLaw::PaperEq5 => {
                         if surface.role == SurfaceRole::Caudal {
                             // eq. 5 literally, 2 pi rho C_l L_t S V^2 sin(alpha), over q.
-                            2.0 * tau * surface.chord_m * ar * sin_a
+                            2.0 * tau * surface.chord_m * surface.aspect_ratio * sin_a
                         } else {
                             tau * sin_a * wagner
                         }
@@ -279,7 +404,8 @@ impl QuasiSteady {
                 // Along -sgn(cos<n,V>) perp / |perp|.
                 lift = perp * (-cos_nv.signum() * q * cl / pn);
                 if self.induced_drag_efficiency > 0.0 {
-                    let cdi = cl * cl / (std::f64::consts::PI * ar * self.induced_drag_efficiency);
+                    // C_Di = C_L^2 / (pi AR e).
+                    let cdi = cl * cl * c.inv_pi_ar * inv_e;
                     induced = uhat * (-q * cdi);
                 }
             }
@@ -287,13 +413,14 @@ impl QuasiSteady {
         // Pressure, eqs. 15-16, on the caudal fin only.
         let pressure = if surface.role == SurfaceRole::Caudal {
             let vn = k.normal.dot(&v);
+            let half_rho_area = c.half_rho_area;
             match self.pressure_law {
-                PressureLaw::Cosine => -0.5 * rho * s * speed * vn * k.normal,
+                PressureLaw::Cosine => k.normal * (-half_rho_area * speed * vn),
                 PressureLaw::Sign => {
                     if vn == 0.0 {
                         Vec3::zeros()
                     } else {
-                        -0.5 * rho * s * speed * speed * vn.signum() * k.normal
+                        k.normal * (-half_rho_area * speed * speed * vn.signum())
                     }
                 }
                 PressureLaw::Off => Vec3::zeros(),
@@ -322,9 +449,40 @@ impl QuasiSteady {
         let rho = robot.fluid.density_kg_m3;
         let nu = robot.fluid.kinematic_viscosity_m2_s;
         let body = input.body;
-        for (surface, k) in robot.surfaces.iter().zip(&input.kinematics.surfaces) {
+        let prepared = &self.prepared;
+        let same_fluid = (prepared.fluid[0] == rho) & (prepared.fluid[1] == nu);
+        // One division per evaluation, not one per fin.
+        let inv_e = if self.induced_drag_efficiency > 0.0 {
+            1.0 / self.induced_drag_efficiency
+        } else {
+            0.0
+        };
+        for (i, (surface, k)) in robot
+            .surfaces
+            .iter()
+            .zip(&input.kinematics.surfaces)
+            .enumerate()
+        {
+            let computed;
+            let c = match prepared.surfaces.get(i) {
+                Some(c)
+                    if same_fluid
+                        && c.matches(
+                            surface.area_m2,
+                            surface.reynolds_length_m,
+                            surface.chord_m,
+                            surface.aspect_ratio,
+                        ) =>
+                {
+                    c
+                }
+                _ => {
+                    computed = ElementConstants::of_surface(surface, rho, nu);
+                    &computed
+                }
+            };
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
-            let f = self.fin(surface, k, v, rho, nu);
+            let f = self.fin(surface, c, k, v, inv_e);
             let r = k.position_m;
             if !SPLIT {
                 sink("", Wrench::at_point(f.lift + f.drag + f.pressure, r));
@@ -343,20 +501,35 @@ impl QuasiSteady {
                 HeadVelocity::Local => body.point_velocity(&k.position_m, &k.velocity_m_s),
                 HeadVelocity::Body => body.linear_velocity_m_s,
             };
-            let c = drag_coefficient(rho, head.area_m2, head.reynolds_length_m, nu, v.norm());
+            let c = BluffConstants::lookup(
+                prepared.head.as_ref().filter(|_| same_fluid),
+                head.area_m2,
+                head.reynolds_length_m,
+                rho,
+                nu,
+            );
             sink(
                 "head_drag",
-                Wrench::at_point(-c * self.drag_scale * v, k.position_m),
+                Wrench::at_point(
+                    v * (-c * pow_three_fifths(v.norm()) * self.drag_scale),
+                    k.position_m,
+                ),
             );
         }
         // Body drag at the centre of mass, eqs. 31-32, with the wetted area S.
         let v = body.linear_velocity_m_s;
         let b = &robot.body;
-        let c = drag_coefficient(rho, b.wetted_area_m2, b.length_m, nu, v.norm());
+        let c = BluffConstants::lookup(
+            prepared.body.as_ref().filter(|_| same_fluid),
+            b.wetted_area_m2,
+            b.length_m,
+            rho,
+            nu,
+        );
         sink(
             "body_drag",
             Wrench {
-                force: -c * self.drag_scale * v,
+                force: v * (-c * pow_three_fifths(v.norm()) * self.drag_scale),
                 torque: Vec3::zeros(),
             },
         );

@@ -304,7 +304,11 @@ impl ModelSpec {
                             "must be finite and not negative",
                         ));
                     }
-                    parts.push(Box::new(q.to_model()));
+                    let mut model = q.to_model();
+                    if let Some(robot) = robot {
+                        model.prepare(robot);
+                    }
+                    parts.push(Box::new(model));
                 }
                 ComponentSpec::Resistive(r) => {
                     for (key, v) in [
@@ -419,6 +423,7 @@ impl QuasiSteadySpec {
             moment_damping_n_m_s2: Vec3::from(self.moment_damping_n_m_s2),
             drag_scale: self.drag_scale,
             induced_drag_efficiency: self.induced_drag_efficiency,
+            ..QuasiSteady::default()
         }
     }
 }

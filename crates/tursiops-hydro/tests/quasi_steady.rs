@@ -253,3 +253,98 @@ fn dissipative_components_never_do_positive_work() {
         });
     }
 }
+
+/// A swimming state with every fin moving: the test bed of the prepared-constants tests.
+fn moving_fins(robot: &Robot) -> (Kinematics, BodyState) {
+    let mut k = Kinematics::new(robot);
+    let motions: Vec<JointMotion> = (0..robot.joints().len())
+        .map(|i| JointMotion {
+            angle_rad: 0.1 + 0.07 * i as f64,
+            rate_rad_s: 0.9 - 0.3 * i as f64,
+            stroke_time_s: 0.05 * (i + 1) as f64,
+        })
+        .collect();
+    k.update(robot, &motions);
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(0.31, -0.04, 0.02),
+        angular_velocity_rad_s: Vec3::new(0.05, -0.03, 0.27),
+        attitude: UnitQuaternion::from_euler_angles(0.1, -0.05, 0.7),
+    };
+    (k, body)
+}
+
+fn assert_close(a: &Wrench, b: &Wrench) {
+    let scale = a.force.norm().max(a.torque.norm());
+    assert!(scale > 1e-3, "a wrench worth comparing: {a:?}");
+    assert!(
+        (a.force - b.force).norm() <= 1e-12 * scale,
+        "{a:?} vs {b:?}"
+    );
+    assert!(
+        (a.torque - b.torque).norm() <= 1e-12 * scale,
+        "{a:?} vs {b:?}"
+    );
+}
+
+/// `prepare` folds the robot's constants into the model; the wrench is the one the
+/// unprepared model computes element by element, to rounding, with every option that
+/// uses the constants (drag scale, induced drag, lift laws, Wagner time).
+#[test]
+fn a_prepared_model_gives_the_unprepared_wrench() {
+    use tursiops_hydro::{LiftLaw, WagnerTime};
+    let robot = Robot::dolphin().unwrap();
+    let (k, body) = moving_fins(&robot);
+    for (lift_law, wagner_time) in [
+        (LiftLaw::ThinWing, WagnerTime::Semichords),
+        (LiftLaw::FlatPlate, WagnerTime::Paper),
+        (LiftLaw::PaperEq5, WagnerTime::Off),
+    ] {
+        let plain = QuasiSteady {
+            lift_law,
+            wagner_time,
+            drag_scale: 1.3,
+            induced_drag_efficiency: 0.8,
+            ..QuasiSteady::default()
+        };
+        let mut prepared = plain.clone();
+        prepared.prepare(&robot);
+        assert_close(
+            &eval(&plain, &robot, &k, &body),
+            &eval(&prepared, &robot, &k, &body),
+        );
+    }
+}
+
+/// A model prepared for one robot and evaluated on another (a larger fin, a denser
+/// fluid, a longer head) does not use the stale constants: it gives what the unprepared
+/// model gives for that other robot.
+#[test]
+fn a_model_prepared_for_another_robot_recomputes_its_constants() {
+    let dolphin = Robot::dolphin().unwrap();
+    let mut prepared = QuasiSteady {
+        induced_drag_efficiency: 1.0,
+        ..QuasiSteady::default()
+    };
+    prepared.prepare(&dolphin);
+    let plain = QuasiSteady {
+        induced_drag_efficiency: 1.0,
+        ..QuasiSteady::default()
+    };
+    let mut bigger_fin = dolphin.clone();
+    bigger_fin.surfaces[1].area_m2 *= 2.0;
+    let mut denser = dolphin.clone();
+    denser.fluid.density_kg_m3 = 1025.0;
+    let mut longer_head = dolphin.clone();
+    if let Some(h) = longer_head.head.as_mut() {
+        h.reynolds_length_m *= 1.5;
+    }
+    let mut longer_body = dolphin.clone();
+    longer_body.body.length_m *= 1.2;
+    for other in [&bigger_fin, &denser, &longer_head, &longer_body] {
+        let (k, body) = moving_fins(other);
+        let want = eval(&plain, other, &k, &body);
+        assert_close(&want, &eval(&prepared, other, &k, &body));
+        // and the change matters: the dolphin's own wrench differs.
+        assert_ne!(want, eval(&plain, &dolphin, &k, &body));
+    }
+}
