@@ -175,8 +175,8 @@ fn gait_defaults_of_the_library_match_the_default_model() {
 }
 
 /// The straight-line kick measures the turn a model holds on its own (docs/MODEL.md,
-/// "Directional instability"): the default model holds one near 0.15 rad/s; strong yaw
-/// moment damping (K_D = 20 N m s^2) shrinks it under 0.01 rad/s. (Quadratic damping
+/// "Directional instability"): the default model holds one near 0.25 rad/s; strong yaw
+/// moment damping (K_D = 50 N m s^2) shrinks it to a tenth at most. (Quadratic damping
 /// cannot remove it: the Munk moment's instability is linear.)
 #[test]
 fn straight_line_kick_measures_the_self_sustained_turn() {
@@ -200,4 +200,36 @@ fn straight_line_kick_measures_the_self_sustained_turn() {
         damped.yaw_rate_rad_s,
         default.yaw_rate_rad_s
     );
+}
+
+/// Issue #6's bound, as `tursiops validate --max-rel-error 0.10` checks it: the embedded
+/// default model, run exactly as `validate` runs it (300 s cases, steady-state detector),
+/// is within 10% of every one of the paper's twelve numbers of Patterns I-III, and the
+/// paper's trends hold (yaw rate rises and radius falls along every series; Pattern I
+/// turns faster and tighter than Pattern II at every frequency).
+#[test]
+fn the_default_model_is_within_ten_percent_of_the_paper() {
+    let setup = Setup::new(Robot::dolphin().unwrap(), &ModelSpec::paper().unwrap());
+    let checks = tursiops::calibrate::validate(&setup, &Reference::paper().unwrap()).unwrap();
+    assert_eq!(checks.len(), 3);
+    for c in &checks {
+        assert!(c.trend_holds, "series {}: trend broken", c.name);
+        for e in c.relative_errors() {
+            assert!(
+                e.abs() < 0.10,
+                "series {}: {:?}",
+                c.name,
+                c.relative_errors()
+            );
+        }
+    }
+    let (one, two) = (&checks[0], &checks[1]);
+    assert_eq!((one.pattern.as_str(), two.pattern.as_str()), ("I", "II"));
+    for ((f1, m1), (f2, m2)) in one.cases.iter().zip(&two.cases) {
+        assert_eq!(f1, f2);
+        assert!(
+            m1.yaw_rate_rad_s > m2.yaw_rate_rad_s && m1.radius_m < m2.radius_m,
+            "at {f1} Hz: I {m1:?} against II {m2:?}"
+        );
+    }
 }

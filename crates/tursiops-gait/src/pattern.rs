@@ -114,14 +114,14 @@ pub struct GaitParams {
     pub direction: Direction,
     /// Caudal beat frequency, Hz. Default 1.0 (calibrated).
     pub caudal_frequency_hz: f64,
-    /// Caudal beat amplitude, rad. Default 10.847 deg (calibrated: the default model's
+    /// Caudal beat amplitude, rad. Default 10.609 deg (calibrated: the default model's
     /// `[gait_defaults]`, `models/paper-quasi-steady.toml`, as every calibrated default here).
     pub caudal_amplitude_rad: f64,
     /// Pectoral fin frequency, Hz (the paper's swept parameter). Default 1.0.
     pub pectoral_frequency_hz: f64,
-    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 23.512 deg (calibrated).
+    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 19.313 deg (calibrated).
     pub flap_amplitude_rad: f64,
-    /// Swing amplitude of the inner fin (Pattern II), rad. Default 20.987 deg (calibrated).
+    /// Swing amplitude of the inner fin (Pattern II), rad. Default 15.996 deg (calibrated).
     pub swing_amplitude_rad: f64,
     /// Outer-fin amplitude as a fraction of the inner fin's. 0 moves the inner fin alone
     /// (the paper's "swing of the unilateral pectoral fin"); 1 is symmetric, which gives
@@ -153,10 +153,10 @@ impl Default for GaitParams {
             pattern: Pattern::Straight,
             direction: Direction::Left,
             caudal_frequency_hz: 1.0,
-            caudal_amplitude_rad: 10.846575740852781f64.to_radians(),
+            caudal_amplitude_rad: 10.608552921564716f64.to_radians(),
             pectoral_frequency_hz: 1.0,
-            flap_amplitude_rad: 23.511697812073077f64.to_radians(),
-            swing_amplitude_rad: 20.986876778804742f64.to_radians(),
+            flap_amplitude_rad: 19.31262460877447f64.to_radians(),
+            swing_amplitude_rad: 15.99648321073172f64.to_radians(),
             outer_amplitude_ratio: 0.0,
             pectoral_phase_rad: PI,
             caudal_bias_rad: 0.0,
