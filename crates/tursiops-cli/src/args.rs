@@ -45,6 +45,10 @@ pub struct BenchArgs {
     /// Runs per integrator; the fastest is reported.
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub repeat: usize,
+    /// Force model to time on the standard case's gait: a model file, `paper` (the
+    /// embedded default) or `none`.
+    #[arg(long, value_name = "M", default_value = "paper")]
+    pub model: String,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

@@ -303,12 +303,15 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         head_offset_rad: 30f64.to_radians(),
         ..GaitParams::default()
     };
+    let spec = load_model_spec(&a.model)?;
+    let robot = tursiops::Robot::dolphin()?;
     let mut rows = Vec::new();
     for (name, kind) in kinds {
         let mut best = f64::INFINITY;
         let mut steps = 0;
         for _ in 0..a.repeat {
             let sim = Simulation::dolphin()?
+                .model(Box::new(spec.build(&robot)?))
                 .gait(gait)
                 .integrator(kind)
                 .dt_s(1e-3)

@@ -207,6 +207,8 @@ pub struct PatternGait {
     /// Signed caudal offset for the chosen direction, rad.
     caudal_bias: f64,
     period_s: f64,
+    /// [`PatternGait::drives`] without the labels, computed once: what `sample` follows.
+    table: [(Option<JointId>, Drive); 6],
 }
 
 /// The smallest period over which oscillations of all `frequencies_hz` repeat, s: the
@@ -282,13 +284,26 @@ pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64) {
     (s, ds)
 }
 
+/// `y.floor()` without the libm call it is on the baseline x86-64 target (no SSE4.1
+/// `roundsd`): the nearest integer by adding and subtracting 1.5 * 2^52, less one where
+/// that rounded up. Exact for |y| < 2^51; beyond, `f64::floor`.
+#[inline]
+fn floor(y: f64) -> f64 {
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    if y.abs() >= 2_251_799_813_685_248.0 || y.is_nan() {
+        return y.floor();
+    }
+    let r = (y + ROUNDER) - ROUNDER;
+    if r > y { r - 1.0 } else { r }
+}
+
 /// Time since the last reversal of `sin(phase)`'s rate (its extrema at pi/2 + k pi).
 #[inline]
 pub(crate) fn stroke_time(phase: f64, omega: f64) -> f64 {
     // (phase - pi/2) mod pi by floor: `rem_euclid` goes through a bit-serial software
     // fmod, a third of a gait sample; this differs from it by rounding only.
     let x = phase - FRAC_PI_2;
-    let mut r = x - PI * (x * (1.0 / PI)).floor();
+    let mut r = x - PI * floor(x * (1.0 / PI));
     if r < 0.0 {
         r += PI;
     } else if r >= PI {
@@ -463,7 +478,7 @@ impl PatternGait {
         } else {
             1.0 / p.caudal_frequency_hz
         };
-        let gait = PatternGait {
+        let mut gait = PatternGait {
             params: p,
             caudal,
             head_yaw,
@@ -472,7 +487,9 @@ impl PatternGait {
             mirror,
             caudal_bias: caudal_sign * p.caudal_bias_rad,
             period_s,
+            table: [(None, Drive::Offset { angle: 0.0 }); 6],
         };
+        gait.table = gait.drives().map(|(id, drive, _)| (id, drive));
         // Every commanded angle within its joint's limits, read from the same list of
         // drives that `sample` follows.
         for (id, drive, what) in gait.drives() {
@@ -599,7 +616,7 @@ impl JointTrajectory for PatternGait {
             *m = JointMotion::default();
         }
         let (s, ds) = ramp(t, self.params.ramp_s);
-        for (id, drive, _) in self.drives() {
+        for &(id, drive) in &self.table {
             let Some(slot) = id.and_then(|id| out.get_mut(id.0)) else {
                 continue;
             };
@@ -656,6 +673,28 @@ impl JointTrajectory for PatternGait {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The two-addition floor is `f64::floor` on integers, half-integers, their
+    /// neighbours, both signs and the fallback range.
+    #[test]
+    fn floor_matches_the_standard_library() {
+        for k in -3000..=3000 {
+            let base = k as f64 * 0.5;
+            for y in [
+                base,
+                base + 1e-12,
+                base - 1e-12,
+                f64::from_bits(base.to_bits() + 1),
+                base + 0.25,
+            ] {
+                assert_eq!(floor(y), y.floor(), "{y}");
+            }
+        }
+        for y in [0.0, -0.0, 4.5e15, -4.5e15, 1e300, -1e300, f64::INFINITY] {
+            assert_eq!(floor(y), y.floor(), "{y}");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
 
     /// The floor-based stroke clock agrees with the Euclidean remainder it replaced, for
     /// phases over long runs and of either sign, and stays in `[0, pi / omega)`.

@@ -32,11 +32,11 @@ mod spec;
 pub use error::HydroError;
 pub use hydrostatics::Hydrostatics;
 pub use lighthill::{Lighthill, trailing_edge_force};
-pub use model::{BodyState, Composite, ForceInput, ForceModel, Wrench};
+pub use model::{BodyState, Composite, ForceInput, ForceModel, Part, Wrench};
 pub use munk::MunkRelief;
 pub use quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PreparedConstants, PressureLaw, QuasiSteady, WagnerTime,
-    drag_coefficient, pow_three_fifths, wagner_factor,
+    drag_coefficient, exp_non_positive, pow_three_fifths, wagner_factor,
 };
 pub use resistive::Resistive;
 pub use spec::{ComponentSpec, ModelSpec};

@@ -156,16 +156,65 @@ impl ForceModel for () {
     }
 }
 
+/// One summand of a [`Composite`]: the built-in components by value, so that the sum
+/// dispatches on a tag and inlines them (the step loop's force evaluation), anything
+/// else behind the trait object.
+pub enum Part {
+    /// The paper's quasi-steady model.
+    QuasiSteady(crate::QuasiSteady),
+    /// Taylor's resistive theory.
+    Resistive(crate::Resistive),
+    /// Weight and buoyancy.
+    Hydrostatics(crate::Hydrostatics),
+    /// Any other model.
+    Other(Box<dyn ForceModel>),
+}
+
+impl Part {
+    /// The model behind the tag.
+    #[must_use]
+    pub fn model(&self) -> &dyn ForceModel {
+        match self {
+            Part::QuasiSteady(m) => m,
+            Part::Resistive(m) => m,
+            Part::Hydrostatics(m) => m,
+            Part::Other(m) => m.as_ref(),
+        }
+    }
+
+    #[inline]
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+        match self {
+            Part::QuasiSteady(m) => m.wrench(input),
+            Part::Resistive(m) => m.wrench(input),
+            Part::Hydrostatics(m) => m.wrench(input),
+            Part::Other(m) => m.wrench(input),
+        }
+    }
+}
+
+impl From<Box<dyn ForceModel>> for Part {
+    fn from(m: Box<dyn ForceModel>) -> Part {
+        Part::Other(m)
+    }
+}
+
 /// The sum of several models: how theories and extra terms compose.
 pub struct Composite {
     name: String,
-    parts: Vec<Box<dyn ForceModel>>,
+    parts: Vec<Part>,
 }
 
 impl Composite {
     /// A sum of `parts`, named `name`.
     #[must_use]
     pub fn new(name: impl Into<String>, parts: Vec<Box<dyn ForceModel>>) -> Composite {
+        Composite::from_parts(name, parts.into_iter().map(Part::from).collect())
+    }
+
+    /// A sum of tagged parts (the built-in components by value), named `name`.
+    #[must_use]
+    pub fn from_parts(name: impl Into<String>, parts: Vec<Part>) -> Composite {
         Composite {
             name: name.into(),
             parts,
@@ -173,9 +222,8 @@ impl Composite {
     }
 
     /// The summed models.
-    #[must_use]
-    pub fn parts(&self) -> &[Box<dyn ForceModel>] {
-        &self.parts
+    pub fn parts(&self) -> impl Iterator<Item = &dyn ForceModel> {
+        self.parts.iter().map(Part::model)
     }
 }
 
@@ -190,7 +238,7 @@ impl ForceModel for Composite {
     }
     fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
         for p in &self.parts {
-            p.for_each_component(input, sink);
+            p.model().for_each_component(input, sink);
         }
     }
     fn name(&self) -> &str {

@@ -304,7 +304,59 @@ pub fn wagner_factor(s: f64) -> f64 {
         return 1.0;
     }
     let s = s.max(0.0);
-    1.0 - 0.165 * (-0.0455 * s).exp() - 0.335 * (-0.3 * s).exp()
+    1.0 - 0.165 * exp_non_positive(-0.0455 * s) - 0.335 * exp_non_positive(-0.3 * s)
+}
+
+/// `x.exp()` for `x <= 0`, inline and within 2 ulp of it: the libm call it replaces
+/// spilled every live vector register of the fin loop around it, twice per pectoral fin.
+/// `e^x = 2^n e^r` with `n` the nearest integer to `x / ln 2` (by adding and subtracting
+/// 1.5 * 2^52), `r = x - n ln 2` in Cody and Waite's two parts (`|r| <= ln 2 / 2`), `e^r`
+/// by its Taylor series to `r^13` (truncation below 2e-17), and `2^n` built from its bits.
+/// Below -708 (where `2^n` would be subnormal) and for NaN it defers to `f64::exp`.
+#[inline]
+#[must_use]
+pub fn exp_non_positive(x: f64) -> f64 {
+    if !(-708.0..=0.0).contains(&x) {
+        return x.exp();
+    }
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    const LN2_HI: f64 = 0.693_147_180_369_123_8; // 0x3fe62e42fee00000
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10; // ln 2 - LN2_HI
+    let n = (x * std::f64::consts::LOG2_E + ROUNDER) - ROUNDER;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    // 1/k! for k = 2..=13.
+    const F: [f64; 12] = [
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    // Estrin's scheme on r^2 .. r^13 (a short dependency chain).
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p01 = F[0] + F[1] * r;
+    let p23 = F[2] + F[3] * r;
+    let p45 = F[4] + F[5] * r;
+    let p67 = F[6] + F[7] * r;
+    let p89 = F[8] + F[9] * r;
+    let p1011 = F[10] + F[11] * r;
+    let q0 = p01 + p23 * r2;
+    let q1 = p45 + p67 * r2;
+    let q2 = p89 + p1011 * r2;
+    let tail = q0 + q1 * r4 + q2 * r8;
+    let e_r = 1.0 + (r + r2 * tail);
+    // n is in -1021..=0 here: 2^n is a normal number.
+    let scale = f64::from_bits(((n as i64 + 1023) as u64) << 52);
+    e_r * scale
 }
 
 /// Lift, drag and (caudal) pressure of one flat fin.
@@ -363,18 +415,22 @@ impl QuasiSteady {
         let mut lift = Vec3::zeros();
         let mut induced = Vec3::zeros();
         if u2 > 0.0 {
-            let u = u2.sqrt();
-            // Reciprocals once; vectors are scaled by multiplication (a division per
-            // component is several times dearer).
-            let inv_u = 1.0 / u;
-            let uhat = inflow * inv_u;
-            let cos_nv = k.normal.dot(&uhat);
-            // Angle of attack, eq. 7/21: alpha = |pi/2 - <n, V>|, so sin(alpha) = |cos<n,V>|.
-            let sin_a = cos_nv.abs().min(1.0);
-            let perp = k.normal - uhat * cos_nv;
-            let pn2 = perp.norm_squared();
-            if pn2 > 1e-24 {
-                let pn = pn2.sqrt();
+            // With a = n.U, w = |U|^2 n - a U is |U|^2 (n - (n.U^) U^): the lift's direction
+            // (perpendicular to U, in the plane of n and U) unnormalised. Two short chains
+            // of a square root and a division each, one for |w| and one for |U|, instead of
+            // normalising U before projecting n (the step is latency-bound here).
+            let a = k.normal.dot(&inflow);
+            let w = k.normal * u2 - inflow * a;
+            let w2 = w.norm_squared();
+            // |n - (n.U^) U^|^2 = w2 / u2^2 > 1e-24: U is not along n.
+            if w2 > 1e-24 * u2 * u2 {
+                let u = u2.sqrt();
+                // Reciprocals once; vectors are scaled by multiplication.
+                let inv_u = 1.0 / u;
+                // Angle of attack, eq. 7/21: alpha = |pi/2 - <n, V>|, so
+                // sin(alpha) = |cos<n,V>| = |a| / |U|.
+                let sin_a = (a.abs() * inv_u).min(1.0);
+                let w_norm = w2.sqrt();
                 let wagner = if surface.role == SurfaceRole::Pectoral {
                     match self.wagner_time {
                         WagnerTime::Semichords => {
@@ -391,7 +447,8 @@ impl QuasiSteady {
                 // Lift coefficient C_L (eqs. 5, 18, 20 as decided in docs/MODEL.md).
                 let cl = match self.lift_law {
                     LiftLaw::ThinWing => tau * sin_a * c.helmbold * wagner,
-                    LiftLaw::FlatPlate => tau * sin_a * pn * wagner,
+                    // cos(alpha) = |n - (n.U^) U^| = |w| / |U|^2.
+                    LiftLaw::FlatPlate => tau * sin_a * (w_norm / u2) * wagner,
                     LiftLaw::PaperEq5 => {
                         if surface.role == SurfaceRole::Caudal {
                             // eq. 5 literally, 2 pi rho C_l L_t S V^2 sin(alpha), over q.
@@ -401,12 +458,12 @@ impl QuasiSteady {
                         }
                     }
                 };
-                // Along -sgn(cos<n,V>) perp / |perp|.
-                lift = perp * (-cos_nv.signum() * q * cl / pn);
+                // Along -sgn(cos<n,V>) w / |w|, on the pressure side.
+                lift = w * (-a.signum() * q * cl / w_norm);
                 if self.induced_drag_efficiency > 0.0 {
-                    // C_Di = C_L^2 / (pi AR e).
+                    // C_Di = C_L^2 / (pi AR e), along -U^.
                     let cdi = cl * cl * c.inv_pi_ar * inv_e;
-                    induced = uhat * (-q * cdi);
+                    induced = inflow * (-q * cdi * inv_u);
                 }
             }
         }

@@ -21,7 +21,7 @@ use tursiops_robot::Vec3;
 use crate::error::HydroError;
 use crate::hydrostatics::Hydrostatics;
 use crate::lighthill::Lighthill;
-use crate::model::{Composite, ForceModel};
+use crate::model::{Composite, Part};
 use crate::quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime,
 };
@@ -276,7 +276,7 @@ impl ModelSpec {
         mass_kg: f64,
         robot: Option<&tursiops_robot::Robot>,
     ) -> Result<Composite, HydroError> {
-        let mut parts: Vec<Box<dyn ForceModel>> = Vec::with_capacity(self.components.len());
+        let mut parts: Vec<Part> = Vec::with_capacity(self.components.len());
         for (i, c) in self.components.iter().enumerate() {
             match c {
                 ComponentSpec::QuasiSteady(q) => {
@@ -308,7 +308,7 @@ impl ModelSpec {
                     if let Some(robot) = robot {
                         model.prepare(robot);
                     }
-                    parts.push(Box::new(model));
+                    parts.push(Part::QuasiSteady(model));
                 }
                 ComponentSpec::Resistive(r) => {
                     for (key, v) in [
@@ -361,7 +361,7 @@ impl ModelSpec {
                     if let Some(robot) = robot {
                         resistive.prepare(robot);
                     }
-                    parts.push(Box::new(resistive));
+                    parts.push(Part::Resistive(resistive));
                 }
                 ComponentSpec::Lighthill(l) => {
                     if !(l.virtual_mass_scale.is_finite() && l.virtual_mass_scale >= 0.0) {
@@ -371,9 +371,9 @@ impl ModelSpec {
                             "must be finite and not negative",
                         ));
                     }
-                    parts.push(Box::new(Lighthill {
+                    parts.push(Part::Other(Box::new(Lighthill {
                         virtual_mass_scale: l.virtual_mass_scale,
-                    }));
+                    })));
                 }
                 ComponentSpec::MunkRelief(m) => {
                     if !(m.fraction.is_finite() && (0.0..=1.0).contains(&m.fraction)) {
@@ -383,9 +383,9 @@ impl ModelSpec {
                             "must be between 0 and 1",
                         ));
                     }
-                    parts.push(Box::new(crate::munk::MunkRelief {
+                    parts.push(Part::Other(Box::new(crate::munk::MunkRelief {
                         fraction: m.fraction,
-                    }));
+                    })));
                 }
                 ComponentSpec::Hydrostatics(_) => {
                     if !(mass_kg.is_finite() && mass_kg >= 0.0) {
@@ -395,11 +395,11 @@ impl ModelSpec {
                             "must be finite and not negative",
                         ));
                     }
-                    parts.push(Box::new(Hydrostatics { mass_kg }));
+                    parts.push(Part::Hydrostatics(Hydrostatics { mass_kg }));
                 }
             }
         }
-        Ok(Composite::new(self.name.clone(), parts))
+        Ok(Composite::from_parts(self.name.clone(), parts))
     }
 
     fn invalid(&self, key: &str, v: f64, reason: &str) -> HydroError {

@@ -348,3 +348,43 @@ fn a_model_prepared_for_another_robot_recomputes_its_constants() {
         assert_ne!(want, eval(&plain, &dolphin, &k, &body));
     }
 }
+
+/// The Wagner factor's inline `exp` against libm's over its whole range, at the edges of
+/// the reduction (half-integer multiples of ln 2) and the special values it defers.
+#[test]
+fn inline_exp_matches_libm_within_two_ulp() {
+    use tursiops_hydro::exp_non_positive;
+    let check = |x: f64| {
+        let (got, want) = (exp_non_positive(x), x.exp());
+        let ulp = (want.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+        assert!(
+            (got - want).abs() <= 2.0 * ulp,
+            "x = {x:e}: {got:e} vs {want:e}"
+        );
+    };
+    let mut x = 0.0;
+    while x > -750.0 {
+        check(x);
+        x -= 0.000_731;
+    }
+    for k in 0..1100 {
+        let edge = -(k as f64 + 0.5) * std::f64::consts::LN_2;
+        for d in [-1e-12, 0.0, 1e-12] {
+            check(edge + d);
+        }
+    }
+    for x in [
+        -0.0,
+        -1e-300,
+        -5e-324,
+        -708.0,
+        -708.4,
+        -745.2,
+        -1e10,
+        f64::NEG_INFINITY,
+    ] {
+        check(x);
+    }
+    assert!(exp_non_positive(f64::NAN).is_nan());
+    assert_eq!(exp_non_positive(1.5), 1.5f64.exp());
+}

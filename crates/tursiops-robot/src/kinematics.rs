@@ -165,6 +165,36 @@ struct JointData {
     movable: bool,
 }
 
+/// `frame * R(axis, angle)`: for an axis along a coordinate axis (every joint of the
+/// dolphin) two of the frame's columns are mixed by the angle's sine and cosine and the
+/// third kept, a third of the general product; any other axis takes Rodrigues' matrix and
+/// the full product.
+#[inline]
+fn rotated(frame: &Matrix3<f64>, axis: &Vec3, angle: f64) -> Matrix3<f64> {
+    let (s, c) = crate::sin_cos(angle);
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    // (i, j, k, sign): R turns column i towards column j about column k.
+    let plan = if x == 0.0 && y == 0.0 && z.abs() == 1.0 {
+        Some((0, 1, 2, z))
+    } else if z == 0.0 && x == 0.0 && y.abs() == 1.0 {
+        Some((2, 0, 1, y))
+    } else if y == 0.0 && z == 0.0 && x.abs() == 1.0 {
+        Some((1, 2, 0, x))
+    } else {
+        None
+    };
+    let Some((i, j, k, sign)) = plan else {
+        return frame * rotation(axis, angle);
+    };
+    let s = s * sign;
+    let (ci, cj) = (frame.column(i), frame.column(j));
+    let mut out = Matrix3::zeros();
+    out.set_column(i, &(ci * c + cj * s));
+    out.set_column(j, &(cj * c - ci * s));
+    out.set_column(k, &frame.column(k));
+    out
+}
+
 /// Rodrigues' rotation matrix about the unit `axis` by `angle`.
 #[inline]
 fn rotation(axis: &Vec3, angle: f64) -> Matrix3<f64> {
@@ -261,7 +291,7 @@ impl Kinematics {
                 child.origin = p.origin + p.rot * jd.origin_t;
                 child.vel = p.vel + p.omega.cross(&(child.origin - p.origin));
             }
-            child.rot = child.r_joint * rotation(&jd.axis, m.angle_rad);
+            child.rot = rotated(&child.r_joint, &jd.axis, m.angle_rad);
             let rate = if jd.movable { m.rate_rad_s } else { 0.0 };
             child.omega = p.omega + child.axis * rate;
             let own_stroke = if rate != 0.0 {
@@ -302,6 +332,46 @@ impl Kinematics {
                 angular_velocity_rad_s: f.omega,
                 stroke_time_s: f.stroke,
             };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The coordinate-axis shortcut is the product with Rodrigues' matrix, for every axis
+    /// and sign, a general axis, and angles of both signs beyond a turn.
+    #[test]
+    fn rotated_frame_equals_the_product_with_rodrigues_matrix() {
+        let frame = *nalgebra::Rotation3::from_euler_angles(0.3, -1.1, 2.0).matrix();
+        let general = Vec3::new(0.3, -0.5, 0.8).normalize();
+        for axis in [
+            Vec3::x(),
+            -Vec3::x(),
+            Vec3::y(),
+            -Vec3::y(),
+            Vec3::z(),
+            -Vec3::z(),
+            general,
+        ] {
+            for angle in [
+                -7.0,
+                -1.2,
+                -0.1,
+                0.0,
+                0.4,
+                std::f64::consts::FRAC_PI_2,
+                3.0,
+                9.5,
+            ] {
+                let want = frame * rotation(&axis, angle);
+                let got = rotated(&frame, &axis, angle);
+                assert!(
+                    (want - got).abs().max() < 1e-15,
+                    "{axis:?} {angle}: {got} vs {want}"
+                );
+            }
         }
     }
 }

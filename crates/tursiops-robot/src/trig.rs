@@ -25,7 +25,11 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !x.is_finite() || x.abs() > REDUCTION_LIMIT {
         return x.sin_cos();
     }
-    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    // The nearest integer to x 2/pi (|x 2/pi| < 6.4e4 here): adding and subtracting
+    // 1.5 * 2^52 rounds it (ties to even) in two additions, where `f64::round` is a libm
+    // call on the baseline x86-64 target, which has no SSE4.1 `roundsd`.
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
     // k PIO2_1 is exact and x - k PIO2_1 loses nothing (Sterbenz); no fused multiply-add,
     // which without a target feature would be a library call.
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
