@@ -392,6 +392,23 @@ impl QuasiSteady {
         };
     }
 
+    /// The drag of a bluff element of `area` and Reynolds length `l` moving at `v`
+    /// (eqs. 27-28, 31-32): `-c |V|^0.6 V` times the drag scale, `c` from the table when
+    /// it matches.
+    #[inline]
+    fn bluff_drag(
+        &self,
+        table: Option<&BluffConstants>,
+        area: f64,
+        l: f64,
+        v: Vec3,
+        rho: f64,
+        nu: f64,
+    ) -> Vec3 {
+        let c = BluffConstants::lookup(table, area, l, rho, nu);
+        v * (-c * pow_three_fifths(v.norm()) * self.drag_scale)
+    }
+
     #[inline]
     fn fin(
         &self,
@@ -558,35 +575,18 @@ impl QuasiSteady {
                 HeadVelocity::Local => body.point_velocity(&k.position_m, &k.velocity_m_s),
                 HeadVelocity::Body => body.linear_velocity_m_s,
             };
-            let c = BluffConstants::lookup(
-                prepared.head.as_ref().filter(|_| same_fluid),
-                head.area_m2,
-                head.reynolds_length_m,
-                rho,
-                nu,
-            );
-            sink(
-                "head_drag",
-                Wrench::at_point(
-                    v * (-c * pow_three_fifths(v.norm()) * self.drag_scale),
-                    k.position_m,
-                ),
-            );
+            let head_table = prepared.head.as_ref().filter(|_| same_fluid);
+            let f = self.bluff_drag(head_table, head.area_m2, head.reynolds_length_m, v, rho, nu);
+            sink("head_drag", Wrench::at_point(f, k.position_m));
         }
         // Body drag at the centre of mass, eqs. 31-32, with the wetted area S.
         let v = body.linear_velocity_m_s;
         let b = &robot.body;
-        let c = BluffConstants::lookup(
-            prepared.body.as_ref().filter(|_| same_fluid),
-            b.wetted_area_m2,
-            b.length_m,
-            rho,
-            nu,
-        );
+        let body_table = prepared.body.as_ref().filter(|_| same_fluid);
         sink(
             "body_drag",
             Wrench {
-                force: v * (-c * pow_three_fifths(v.norm()) * self.drag_scale),
+                force: self.bluff_drag(body_table, b.wetted_area_m2, b.length_m, v, rho, nu),
                 torque: Vec3::zeros(),
             },
         );
