@@ -285,15 +285,14 @@ pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64) {
 }
 
 /// `y.floor()` without the libm call it is on the baseline x86-64 target (no SSE4.1
-/// `roundsd`): the nearest integer by adding and subtracting 1.5 * 2^52, less one where
-/// that rounded up. Exact for |y| < 2^51; beyond, `f64::floor`.
+/// `roundsd`): the nearest integer ([`tursiops_robot::round_small`]), less one where that
+/// rounded up. Exact for |y| < 2^51; beyond, `f64::floor`.
 #[inline]
 fn floor(y: f64) -> f64 {
-    const ROUNDER: f64 = 6_755_399_441_055_744.0;
     if y.abs() >= 2_251_799_813_685_248.0 || y.is_nan() {
         return y.floor();
     }
-    let r = (y + ROUNDER) - ROUNDER;
+    let r = tursiops_robot::round_small(y);
     if r > y { r - 1.0 } else { r }
 }
 

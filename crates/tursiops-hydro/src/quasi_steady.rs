@@ -124,28 +124,17 @@ struct ElementConstants {
 
 impl ElementConstants {
     #[inline]
-    fn new(area: f64, reynolds_length: f64, chord: f64, ar: f64, rho: f64, nu: f64) -> Self {
+    fn of_surface(s: &Surface, rho: f64, nu: f64) -> Self {
+        let (area, l, chord, ar) = (s.area_m2, s.reynolds_length_m, s.chord_m, s.aspect_ratio);
         ElementConstants {
-            key: [area, reynolds_length, chord, ar],
+            key: [area, l, chord, ar],
             // 1/2 rho S 15.4 (nu/l) (l/nu)^0.6, the factor of |V|^0.6 in drag_coefficient.
-            drag: drag_coefficient(rho, area, reynolds_length, nu, 1.0),
+            drag: drag_coefficient(rho, area, l, nu, 1.0),
             half_rho_area: 0.5 * rho * area,
             helmbold: ar / (ar + 2.0),
             semichords_per_m: 2.0 / chord,
             inv_pi_ar: 1.0 / (std::f64::consts::PI * ar),
         }
-    }
-
-    #[inline]
-    fn of_surface(s: &Surface, rho: f64, nu: f64) -> Self {
-        ElementConstants::new(
-            s.area_m2,
-            s.reynolds_length_m,
-            s.chord_m,
-            s.aspect_ratio,
-            rho,
-            nu,
-        )
     }
 
     #[inline]
@@ -309,8 +298,8 @@ pub fn wagner_factor(s: f64) -> f64 {
 
 /// `x.exp()` for `x <= 0`, inline and within 2 ulp of it: the libm call it replaces
 /// spilled every live vector register of the fin loop around it, twice per pectoral fin.
-/// `e^x = 2^n e^r` with `n` the nearest integer to `x / ln 2` (by adding and subtracting
-/// 1.5 * 2^52), `r = x - n ln 2` in Cody and Waite's two parts (`|r| <= ln 2 / 2`), `e^r`
+/// `e^x = 2^n e^r` with `n` the nearest integer to `x / ln 2`
+/// ([`tursiops_robot::round_small`]), `r = x - n ln 2` in Cody and Waite's two parts (`|r| <= ln 2 / 2`), `e^r`
 /// by its Taylor series to `r^13` (truncation below 2e-17), and `2^n` built from its bits.
 /// Below -708 (where `2^n` would be subnormal) and for NaN it defers to `f64::exp`.
 #[inline]
@@ -319,10 +308,9 @@ pub fn exp_non_positive(x: f64) -> f64 {
     if !(-708.0..=0.0).contains(&x) {
         return x.exp();
     }
-    const ROUNDER: f64 = 6_755_399_441_055_744.0;
     const LN2_HI: f64 = 0.693_147_180_369_123_8; // 0x3fe62e42fee00000
     const LN2_LO: f64 = 1.908_214_929_270_587_7e-10; // ln 2 - LN2_HI
-    let n = (x * std::f64::consts::LOG2_E + ROUNDER) - ROUNDER;
+    let n = tursiops_robot::round_small(x * std::f64::consts::LOG2_E);
     let r = (x - n * LN2_HI) - n * LN2_LO;
     // 1/k! for k = 2..=13.
     const F: [f64; 12] = [

@@ -27,7 +27,7 @@ pub use robot::{
     AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot,
     Side, Surface, SurfaceRole,
 };
-pub use trig::sin_cos;
+pub use trig::{round_small, sin_cos};
 
 /// Three-vector of `f64` (nalgebra), the type of every position, velocity and force here.
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -1,4 +1,5 @@
-//! `sin` and `cos` together, inline, for the step loop's joint angles and gait phases.
+//! `sin` and `cos` together, inline, for the step loop's joint angles and gait phases, and
+//! the rounding their reduction (and the exponential's) uses.
 
 /// pi/2 in three parts for Cody and Waite's argument reduction: the first two have 33
 /// significant bits, so `k * PIO2_1` and `k * PIO2_2` are exact for `|k| < 2^20`.
@@ -7,6 +8,24 @@ const PIO2_2: f64 = 6.077_100_506_303_966e-11;
 const PIO2_3: f64 = 2.022_266_248_795_950_6e-21;
 /// Beyond this the reduction loses accuracy; the standard library takes over.
 const REDUCTION_LIMIT: f64 = 1.0e5;
+
+/// The nearest integer to `x` (ties to even) for `|x| < 2^51`, by adding and subtracting
+/// 1.5 * 2^52: two additions, where `f64::round` is a libm call on the baseline x86-64
+/// target (it has no SSE4.1 `roundsd`). Callers keep `x` in range; beyond it the result
+/// is not rounded.
+///
+/// ```
+/// use tursiops_robot::round_small;
+/// assert_eq!(round_small(2.4), 2.0);
+/// assert_eq!(round_small(-2.6), -3.0);
+/// assert_eq!(round_small(2.5), 2.0); // ties to even
+/// ```
+#[inline]
+#[must_use]
+pub fn round_small(x: f64) -> f64 {
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    (x + ROUNDER) - ROUNDER
+}
 
 /// `(sin x, cos x)`, within 2 ulp of `f64::sin_cos` wherever it matters here (tested over
 /// |x| <= 1e5 and against special values), several times cheaper: Cody and Waite's
@@ -25,11 +44,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !x.is_finite() || x.abs() > REDUCTION_LIMIT {
         return x.sin_cos();
     }
-    // The nearest integer to x 2/pi (|x 2/pi| < 6.4e4 here): adding and subtracting
-    // 1.5 * 2^52 rounds it (ties to even) in two additions, where `f64::round` is a libm
-    // call on the baseline x86-64 target, which has no SSE4.1 `roundsd`.
-    const ROUNDER: f64 = 6_755_399_441_055_744.0;
-    let k = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
+    // The nearest integer to x 2/pi (|x 2/pi| < 6.4e4 here).
+    let k = round_small(x * std::f64::consts::FRAC_2_PI);
     // k PIO2_1 is exact and x - k PIO2_1 loses nothing (Sterbenz); no fused multiply-add,
     // which without a target feature would be a library call.
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
