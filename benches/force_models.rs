@@ -42,12 +42,7 @@ fn bench(c: &mut Criterion) {
             .expect("build");
         group.bench_function(file.trim_end_matches(".toml"), |b| {
             b.iter(|| {
-                black_box(model.wrench(black_box(&ForceInput {
-                    robot: &robot,
-                    kinematics: &kin,
-                    body: &body,
-                    time_s: 0.0,
-                })))
+                black_box(model.wrench(black_box(&ForceInput::new(&robot, &kin, &body, 0.0))))
             })
         });
     }

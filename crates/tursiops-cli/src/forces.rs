@@ -71,12 +71,7 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
         angular_velocity_rad_s: Vec3::new(s[3], s[4], s[5]),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let total = model.wrench(&input);
     let mut parts = Vec::new();
     model.for_each_component(&input, &mut |name, w| parts.push((name.to_string(), w)));

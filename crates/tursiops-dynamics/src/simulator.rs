@@ -72,12 +72,8 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
             angular_velocity_rad_s: state.angular_velocity(),
             attitude,
         };
-        self.model.wrench(&ForceInput {
-            robot: self.robot,
-            kinematics: &self.kinematics,
-            body: &body,
-            time_s: t,
-        })
+        self.model
+            .wrench(&ForceInput::new(self.robot, &self.kinematics, &body, t))
     }
 
     /// The joint motions of the last evaluation.

@@ -13,7 +13,7 @@
 //! let model = ModelSpec::paper()?.build(&robot)?;
 //! let kin = Kinematics::new(&robot);
 //! let still = BodyState::default();
-//! let w = model.wrench(&ForceInput { robot: &robot, kinematics: &kin, body: &still, time_s: 0.0 });
+//! let w = model.wrench(&ForceInput::new(&robot, &kin, &still, 0.0));
 //! // Neutrally buoyant with the centre of buoyancy above the centre of mass: at rest and
 //! // level, nothing acts.
 //! assert!(w.force.norm() < 1e-9 && w.torque.norm() < 1e-9);

@@ -100,6 +100,25 @@ pub struct ForceInput<'a> {
     pub time_s: f64,
 }
 
+impl<'a> ForceInput<'a> {
+    /// The input of a force model: `robot`, its `kinematics` at this instant, the `body`'s
+    /// motion, at time `time_s`.
+    #[must_use]
+    pub fn new(
+        robot: &'a Robot,
+        kinematics: &'a Kinematics,
+        body: &'a BodyState,
+        time_s: f64,
+    ) -> ForceInput<'a> {
+        ForceInput {
+            robot,
+            kinematics,
+            body,
+            time_s,
+        }
+    }
+}
+
 /// A hydrodynamic theory: the body-frame wrench about the centre of mass.
 ///
 /// Implementations must be pure functions of the input, allocation-free in

@@ -45,12 +45,7 @@ fn caudal_components_match_eqs_5_to_16_by_hand() {
         linear_velocity_m_s: Vec3::new(0.3, 0.0, 0.05),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let qs = QuasiSteady::default();
     let speed = (0.3f64 * 0.3 + 0.05 * 0.05).sqrt();
     let cos_nv = 0.05 / speed;
@@ -96,12 +91,7 @@ fn head_drag_matches_eqs_27_to_30_by_hand() {
         linear_velocity_m_s: Vec3::new(0.3, 0.0, 0.0),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let cd = 15.4 * (0.27 * 0.3 / 1e-6f64).powf(-0.4);
     let f = -0.5 * 1000.0 * cd * 0.09 * 0.171;
     let r = Vec3::new(
@@ -130,12 +120,7 @@ fn resistive_body_cross_flow_matches_by_hand() {
         linear_velocity_m_s: Vec3::new(0.0, 0.1, 0.0),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let r = tursiops_hydro::Resistive {
         strips: 2000,
         ..tursiops_hydro::Resistive::default()
@@ -223,8 +208,8 @@ proptest! {
         };
         for (name, spec) in model_files() {
             let model = spec.build(&robot).unwrap();
-            let a = model.wrench(&ForceInput { robot: &robot, kinematics: &k, body: &body, time_s: 0.0 });
-            let b = model.wrench(&ForceInput { robot: &robot, kinematics: &km, body: &bm, time_s: 0.0 });
+            let a = model.wrench(&ForceInput::new(&robot, &k, &body, 0.0));
+            let b = model.wrench(&ForceInput::new(&robot, &km, &bm, 0.0));
             prop_assert!(a.is_finite() && b.is_finite(), "{name}: {a:?}");
             let tol = 1e-9 * (1.0 + a.force.norm() + a.torque.norm());
             prop_assert!((reflect(a.force) - b.force).norm() < tol, "{name}: {a:?} vs {b:?}");
@@ -244,7 +229,7 @@ proptest! {
         let mut k = Kinematics::new(&robot);
         k.update(&robot, &m);
         let body = BodyState::default();
-        let input = ForceInput { robot: &robot, kinematics: &k, body: &body, time_s: 0.0 };
+        let input = ForceInput::new(&robot, &k, &body, 0.0);
         for (name, spec) in model_files() {
             let model = spec.build(&robot).unwrap();
             model.for_each_component(&input, &mut |c, w| {
@@ -269,7 +254,7 @@ proptest! {
         let mut k = Kinematics::new(&robot);
         k.update(&robot, &m);
         let body = BodyState { linear_velocity_m_s: Vec3::new(u, v, w), angular_velocity_rad_s: Vec3::new(0.0, 0.0, r), ..BodyState::default() };
-        let input = ForceInput { robot: &robot, kinematics: &k, body: &body, time_s: 0.0 };
+        let input = ForceInput::new(&robot, &k, &body, 0.0);
         let resistive = tursiops_hydro::Resistive::default();
         let surfaces = k.surfaces.clone();
         let head_k = k.head.unwrap();
@@ -301,12 +286,7 @@ fn pectoral_lift_and_drag_match_eqs_18_to_25_by_hand() {
         linear_velocity_m_s: Vec3::new(0.3, 0.0, 0.0),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let qs = QuasiSteady::default();
     // Lift: 1/2 rho S V^2 2 pi sin(0.2) AR/(AR+2), AR = 2, perpendicular to V in the x-z
     // plane; the fin moves along +x with its normal tilted forward, so lift points down.
@@ -339,12 +319,7 @@ fn moment_damping_matches_eq33_by_hand() {
         angular_velocity_rad_s: Vec3::new(0.1, -0.2, 0.3),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let w = component(&QuasiSteady::default(), &input, "moment_damping");
     assert!(
         (w.torque - Vec3::new(-0.05 * 0.01, 0.5 * 0.04, -0.5 * 0.09)).norm() < 1e-15,
@@ -363,12 +338,7 @@ fn hydrostatics_match_eqs_34_to_39_by_hand() {
         attitude: UnitQuaternion::from_euler_angles(0.3, 0.0, 0.0),
         ..BodyState::default()
     };
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &body,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &body, 0.0);
     let w = tursiops_hydro::Hydrostatics { mass_kg: 15.020 }.wrench(&input);
     let b = 1000.0 * 9.81 * 0.01502;
     assert!(w.force.norm() < 1e-9, "{:?}", w.force);
@@ -405,7 +375,7 @@ proptest! {
             angular_velocity_rad_s: Vec3::new(0.0, 0.0, r),
             ..BodyState::default()
         };
-        let input = ForceInput { robot: &robot, kinematics: &kin, body: &body, time_s: 0.0 };
+        let input = ForceInput::new(&robot, &kin, &body, 0.0);
         let loop_sum = tursiops_hydro::Resistive {
             strips,
             body_axial: 0.004,
@@ -448,12 +418,7 @@ fn head_potential_normal_force_matches_allen_and_perkins_by_hand() {
             linear_velocity_m_s: Vec3::new(sign * speed * alpha.cos(), speed * alpha.sin(), 0.0),
             ..BodyState::default()
         };
-        let input = ForceInput {
-            robot: &robot,
-            kinematics: &kin,
-            body: &body,
-            time_s: 0.0,
-        };
+        let input = ForceInput::new(&robot, &kin, &body, 0.0);
         let w = component(&model, &input, "head_resistive");
         // Sliding to the left (+y) while moving forward pushes the head to the right;
         // moving backward, to the left.
@@ -465,12 +430,7 @@ fn head_potential_normal_force_matches_allen_and_perkins_by_hand() {
         );
     }
     let rest = BodyState::default();
-    let input = ForceInput {
-        robot: &robot,
-        kinematics: &kin,
-        body: &rest,
-        time_s: 0.0,
-    };
+    let input = ForceInput::new(&robot, &kin, &rest, 0.0);
     assert_eq!(
         component(&model, &input, "head_resistive").force,
         Vec3::zeros()

@@ -16,12 +16,7 @@ fn setup() -> (Robot, Kinematics) {
 }
 
 fn eval(model: &dyn ForceModel, robot: &Robot, kin: &Kinematics, body: &BodyState) -> Wrench {
-    model.wrench(&ForceInput {
-        robot,
-        kinematics: kin,
-        body,
-        time_s: 0.0,
-    })
+    model.wrench(&ForceInput::new(robot, kin, body, 0.0))
 }
 
 #[test]
@@ -79,12 +74,7 @@ fn body_drag_matches_eq31_by_hand() {
     };
     let mut got = None;
     QuasiSteady::default().for_each_component(
-        &ForceInput {
-            robot: &r,
-            kinematics: &k,
-            body: &body,
-            time_s: 0.0,
-        },
+        &ForceInput::new(&r, &k, &body, 0.0),
         &mut |name, w| {
             if name == "body_drag" {
                 got = Some(w);
@@ -207,12 +197,7 @@ fn dissipative_components_never_do_positive_work() {
             angular_velocity_rad_s: Vec3::new(rnd(), rnd(), rnd()),
             attitude: UnitQuaternion::identity(),
         };
-        let input = ForceInput {
-            robot: &r,
-            kinematics: &k,
-            body: &body,
-            time_s: 0.0,
-        };
+        let input = ForceInput::new(&r, &k, &body, 0.0);
         // Components come per surface as lift, drag (and pressure for the caudal fin).
         let mut current = 0usize;
         let mut seen = 0usize;

@@ -697,12 +697,9 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             angular_velocity_rad_s: self.ang,
             attitude: q0,
         };
-        let mut wrench: Wrench = self.model.wrench(&ForceInput {
-            robot: self.robot,
-            kinematics: &self.kinematics,
-            body: &body,
-            time_s: t,
-        });
+        let mut wrench: Wrench =
+            self.model
+                .wrench(&ForceInput::new(self.robot, &self.kinematics, &body, t));
         let nu0 = Vector6::new(
             self.lin.x, self.lin.y, self.lin.z, self.ang.x, self.ang.y, self.ang.z,
         );
