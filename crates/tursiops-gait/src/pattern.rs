@@ -488,10 +488,11 @@ impl PatternGait {
             period_s,
             table: [(None, Drive::Offset { angle: 0.0 }); 6],
         };
-        gait.table = gait.drives().map(|(id, drive, _)| (id, drive));
+        let drives = gait.drives();
+        gait.table = drives.map(|(id, drive, _)| (id, drive));
         // Every commanded angle within its joint's limits, read from the same list of
         // drives that `sample` follows.
-        for (id, drive, what) in gait.drives() {
+        for (id, drive, what) in drives {
             let Some(id) = id else { continue };
             let range = match drive {
                 Drive::Oscillate {
@@ -527,9 +528,10 @@ enum Drive {
 
 impl PatternGait {
     /// Every joint the pattern drives and how (at most six; `None` ids are unused
-    /// slots). Joints not listed stay at rest. Both [`JointTrajectory::sample`] and
-    /// [`JointTrajectory::constant_angle`] read this one list.
-    /// Each entry carries what it commands, in words, for the limit check's message.
+    /// slots). Joints not listed stay at rest. Built once, in `new`: its limit check
+    /// reads it with the labels (what each entry commands, in words, for the message),
+    /// and [`JointTrajectory::sample`] and [`JointTrajectory::held_from`] read the same
+    /// list without them (`table`).
     fn drives(&self) -> [(Option<JointId>, Drive, &'static str); 6] {
         let p = &self.params;
         let f = p.pectoral_frequency_hz;
@@ -638,7 +640,7 @@ impl JointTrajectory for PatternGait {
     fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
         let ramp = self.params.ramp_s.max(0.0);
         let mut held = Some((0.0, 0.0));
-        for (id, drive, _) in self.drives() {
+        for &(id, drive) in &self.table {
             if id != Some(joint) {
                 continue;
             }

@@ -164,6 +164,13 @@ impl Resistive {
     }
 }
 
+/// `-1/2 rho C A |v| v` for `v = v_along axis` along a unit `axis`: `|v| v` is
+/// `v_along |v_along| axis`, no square root.
+#[inline]
+fn quad_along(c: f64, area: f64, rho: f64, axis: Vec3, v_along: f64) -> Vec3 {
+    axis * (-0.5 * rho * c * area * v_along * v_along.abs())
+}
+
 #[inline]
 fn quad(c: f64, area: f64, rho: f64, v: Vec3) -> Vec3 {
     // A zero coefficient (the default model's axial friction, say) costs no square root.
@@ -191,10 +198,9 @@ impl Resistive {
                 continue;
             }
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
-            // Normal part: |V_n| V_n = (n.V) |n.V| n for the unit normal, no square root.
+            // Normal part, along the unit normal.
             let v_n = k.normal.dot(&v);
-            let mut f =
-                k.normal * (-0.5 * rho * self.fin_normal * surface.area_m2 * v_n * v_n.abs());
+            let mut f = quad_along(self.fin_normal, surface.area_m2, rho, k.normal, v_n);
             if self.fin_tangential != 0.0 {
                 f += quad(
                     self.fin_tangential,
@@ -222,8 +228,7 @@ impl Resistive {
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
             let axis = k.normal; // the head link's x axis
             let v_axial = axis.dot(&v);
-            let va = axis * v_axial;
-            let v_perp = v - va;
+            let v_perp = v - axis * v_axial;
             let side_area = head.reynolds_length_m * robot.body.height_m;
             let h = robot.body.height_m;
             // Allen and Perkins's potential term: twice the base section's lateral
@@ -237,7 +242,7 @@ impl Resistive {
                 * v_axial
                 * v_perp;
             let f = quad(self.head_cross_flow, side_area, rho, v_perp)
-                + quad(self.body_axial, head.area_m2, rho, va)
+                + quad_along(self.body_axial, head.area_m2, rho, axis, v_axial)
                 + potential;
             sink("head_resistive", Wrench::at_point(f, k.position_m));
         }
