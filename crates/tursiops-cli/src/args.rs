@@ -106,8 +106,8 @@ pub struct CalibrateArgs {
     /// Minimiser: `lm` (Levenberg-Marquardt, default) or `nelder-mead` (derivative-free,
     /// for costs that are not smooth; `--iterations` then counts simplex moves, of which
     /// a fit needs a few hundred).
-    #[arg(long, value_name = "M", default_value = "lm", value_parser = ["lm", "nelder-mead"])]
-    pub method: String,
+    #[arg(long, value_name = "M", value_enum, default_value_t = MethodArg::Lm)]
+    pub method: MethodArg,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -215,6 +215,26 @@ pub enum IntegratorArg {
     Euler,
     Dopri5,
     Rapier,
+}
+
+/// The minimiser of `calibrate --method`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Levenberg-Marquardt.
+    Lm,
+    /// Nelder-Mead's simplex.
+    NelderMead,
+}
+
+impl MethodArg {
+    /// The name on the command line.
+    #[must_use]
+    pub fn flag(self) -> &'static str {
+        match self {
+            MethodArg::Lm => "lm",
+            MethodArg::NelderMead => "nelder-mead",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]

@@ -304,18 +304,21 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         ..GaitParams::default()
     };
     let spec = load_model_spec(&a.model)?;
-    let robot = tursiops::Robot::dolphin()?;
     let mut rows = Vec::new();
     for (name, kind) in kinds {
+        // One simulation per integrator, its model built on the simulation's own robot,
+        // run `repeat` times (a run does not change it).
+        let sim = Simulation::dolphin()?;
+        let model = spec.build(sim.robot())?;
+        let sim = sim
+            .model(Box::new(model))
+            .gait(gait)
+            .integrator(kind)
+            .dt_s(1e-3)
+            .duration_s(60.0);
         let mut best = f64::INFINITY;
         let mut steps = 0;
         for _ in 0..a.repeat {
-            let sim = Simulation::dolphin()?
-                .model(Box::new(spec.build(&robot)?))
-                .gait(gait)
-                .integrator(kind)
-                .dt_s(1e-3)
-                .duration_s(60.0);
             let t0 = std::time::Instant::now();
             let r = sim.run()?;
             best = best.min(t0.elapsed().as_secs_f64());

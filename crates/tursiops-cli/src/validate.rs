@@ -9,7 +9,7 @@ use serde_json::json;
 use tursiops::calibrate::{Method, Setup, calibrate as fit, calibrated_model, validate as check};
 use tursiops::reference::Reference;
 
-use crate::args::{CalibrateArgs, ValidateArgs};
+use crate::args::{CalibrateArgs, MethodArg, ValidateArgs};
 use crate::output::{finite, write_atomic};
 
 fn load_reference(path: Option<&Path>) -> anyhow::Result<Reference> {
@@ -176,10 +176,9 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     setup.duration_s = a.duration_s;
     setup.window_s = Some(0.4 * a.duration_s);
     setup.norm_exponent = a.norm_exponent;
-    setup.method = if a.method == "nelder-mead" {
-        Method::NelderMead
-    } else {
-        Method::LevenbergMarquardt
+    setup.method = match a.method {
+        MethodArg::Lm => Method::LevenbergMarquardt,
+        MethodArg::NelderMead => Method::NelderMead,
     };
     let free: Vec<String> = a
         .free
@@ -232,7 +231,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                     .unwrap_or_default(),
                 a.free,
                 a.norm_exponent,
-                a.method,
+                a.method.flag(),
                 a.iterations,
                 a.duration_s
             )

@@ -131,6 +131,16 @@ fn bad_input_exits_2_with_one_line() {
         vec!["simulate", "--model", "no/such/model.toml"],
         vec!["robot", "--robot", "no/such/robot.hydro.toml"],
         vec![
+            "calibrate",
+            "--data",
+            "x.toml",
+            "--free",
+            "a",
+            "--method",
+            "simplex",
+        ],
+        vec!["bench", "--repeat", "0"],
+        vec![
             "simulate",
             "--pattern",
             "straight",
@@ -164,6 +174,23 @@ fn bad_input_exits_2_with_one_line() {
     );
     let (_, _, err) = tursiops(&["simulate", "--pattern", "III", "--head-deg", "60"]);
     assert!(err.contains("head_yaw") && err.contains("40.000"), "{err}");
+}
+
+#[test]
+fn bench_reports_the_standard_case_per_integrator() {
+    let rows = json(&["bench", "--integrator", "euler", "--repeat", "1", "--json"]);
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 1);
+    let r = &rows[0];
+    assert_eq!(r["integrator"], "euler");
+    // 60 s at 1 ms.
+    assert_eq!(r["steps"], 60_000);
+    let (us, per_s) = (
+        r["us_per_step"].as_f64().unwrap(),
+        r["steps_per_second"].as_f64().unwrap(),
+    );
+    assert!(us > 0.0 && us.is_finite(), "{r}");
+    assert!((us * 1e-6 * per_s - 1.0).abs() < 1e-9, "{r}");
 }
 
 #[test]
