@@ -226,17 +226,6 @@ pub enum MethodArg {
     NelderMead,
 }
 
-impl MethodArg {
-    /// The name on the command line.
-    #[must_use]
-    pub fn flag(self) -> &'static str {
-        match self {
-            MethodArg::Lm => "lm",
-            MethodArg::NelderMead => "nelder-mead",
-        }
-    }
-}
-
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum DirectionArg {
     Left,

@@ -5,6 +5,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::bail;
+use clap::ValueEnum;
 use serde_json::json;
 use tursiops::calibrate::{Method, Setup, calibrate as fit, calibrated_model, validate as check};
 use tursiops::reference::Reference;
@@ -231,7 +232,9 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                     .unwrap_or_default(),
                 a.free,
                 a.norm_exponent,
-                a.method.flag(),
+                a.method
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned()),
                 a.iterations,
                 a.duration_s
             )
