@@ -20,7 +20,16 @@ impl ForceModel for Hydrostatics {
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
         let robot = input.robot;
         let g = robot.fluid.gravity_m_s2;
-        let down = input.body.attitude.inverse_transform_vector(&-Vec3::z());
+        // The world's downward unit vector in the body frame, -R^T e_z: minus the third
+        // row of the rotation matrix of the unit quaternion (w, x, y, z) (eq. 36 as
+        // corrected), a third of the work of rotating a general vector.
+        let q = input.body.attitude.quaternion();
+        let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+        let down = Vec3::new(
+            -2.0 * (x * z - w * y),
+            -2.0 * (y * z + w * x),
+            2.0 * (x * x + y * y) - 1.0,
+        );
         let weight = self.mass_kg * g * down;
         let buoyancy = -robot.fluid.density_kg_m3 * g * robot.body.buoyancy_volume_m3 * down;
         Wrench {

@@ -12,6 +12,7 @@ pub struct Wrench {
 
 impl Wrench {
     /// The zero wrench.
+    #[inline]
     #[must_use]
     pub fn zero() -> Wrench {
         Wrench::default()

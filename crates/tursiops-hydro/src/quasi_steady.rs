@@ -383,7 +383,7 @@ impl QuasiSteady {
     /// The drag of a bluff element of `area` and Reynolds length `l` moving at `v`
     /// (eqs. 27-28, 31-32): `-c |V|^0.6 V` times the drag scale, `c` from the table when
     /// it matches.
-    #[inline]
+    #[inline(always)]
     fn bluff_drag(
         &self,
         table: Option<&BluffConstants>,

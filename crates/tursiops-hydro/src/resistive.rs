@@ -141,7 +141,7 @@ impl Resistive {
             if a < 0.0 { n } else { 0 }
         } else {
             let x0 = -a / b;
-            m[..n].partition_point(|row| row[0] < x0)
+            split_index(m, n, x0)
         };
         let (mid, total) = (&m[split], &m[n]);
         let sums = |from: &[f64; 6], to: &[f64; 6]| {
@@ -161,6 +161,29 @@ impl Resistive {
         // Below the split v_k < 0 and above it v_k >= 0 when b >= 0; the reverse when b < 0.
         let below = if b < 0.0 { k } else { -k };
         (below * (f_lo - f_hi), below * (m_lo - m_hi))
+    }
+}
+
+/// The number of strips with `x_k < x0`, `m[..n].partition_point(|row| row[0] < x0)`:
+/// guessed from the spacing of the first two strips (the strips of [`Resistive::prepare`]
+/// are evenly spaced) and checked against the rows on either side, so that the answer is
+/// the binary search's exactly; the search runs only when the check fails (strips set by
+/// hand, unevenly). A dozen instructions instead of the search's seventy.
+#[inline]
+fn split_index(m: &[[f64; 6]], n: usize, x0: f64) -> usize {
+    let first = m[0][0];
+    let dx = m[1.min(n)][0] - first;
+    // In [0, n], NaN to 0 (`max` drops it); integers through i64, which convert in one
+    // instruction where usize does not.
+    let t = ((x0 - first) / dx).max(0.0).min(n as i64 as f64);
+    let k = t as i64;
+    // The least integer >= t.
+    let guess = (k + i64::from((k as f64) < t)) as usize;
+    let below = |j: usize| m[j][0] < x0;
+    if (guess == 0 || below(guess - 1)) && (guess >= n || !below(guess)) {
+        guess.min(n)
+    } else {
+        m[..n].partition_point(|row| row[0] < x0)
     }
 }
 
@@ -307,5 +330,48 @@ impl ForceModel for Resistive {
 
     fn name(&self) -> &str {
         "resistive"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rows `(x_k, ..)` for the strips at `xs`, with the closing row at infinity.
+    fn rows(xs: &[f64]) -> Vec<[f64; 6]> {
+        let mut m: Vec<[f64; 6]> = xs.iter().map(|&x| [x, 0.0, 0.0, 0.0, 0.0, 0.0]).collect();
+        m.push([f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        m
+    }
+
+    /// The guessed split is the binary search's, on the prepared (even) strips of the
+    /// dolphin, on uneven strips, on one strip, at the strip centres exactly, next to
+    /// them, beyond both ends, and at infinities and NaN.
+    #[test]
+    fn split_index_is_the_binary_search() {
+        let robot = tursiops_robot::Robot::dolphin().expect("embedded dolphin");
+        let mut r = Resistive::default();
+        r.prepare(&robot);
+        let even = r.strip_moments.clone();
+        let uneven = rows(&[-0.5, -0.49, -0.2, 0.0, 0.01, 0.3, 0.45]);
+        let single = rows(&[0.1]);
+        for m in [&even, &uneven, &single] {
+            let n = m.len() - 1;
+            let mut probes = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -10.0, 10.0, 0.0];
+            for row in &m[..n] {
+                let x = row[0];
+                probes.extend([
+                    x,
+                    f64::from_bits(x.to_bits() + 1),
+                    f64::from_bits(x.to_bits().wrapping_sub(1)),
+                    x + 1e-3,
+                    x - 1e-3,
+                ]);
+            }
+            for x0 in probes {
+                let want = m[..n].partition_point(|row| row[0] < x0);
+                assert_eq!(split_index(m, n, x0), want, "x0 = {x0:e}, {n} strips");
+            }
+        }
     }
 }

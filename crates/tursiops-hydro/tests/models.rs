@@ -349,6 +349,40 @@ fn hydrostatics_match_eqs_34_to_39_by_hand() {
     );
 }
 
+/// The hydrostatic wrench at any attitude is weight and buoyancy along the world's down
+/// direction rotated into the body frame by nalgebra's quaternion (eqs. 34-39), at
+/// attitudes mixing roll, pitch and yaw, upside down included.
+#[test]
+fn hydrostatics_follow_the_attitude_at_any_angle() {
+    let robot = Robot::dolphin().unwrap();
+    let kin = Kinematics::new(&robot);
+    let (m, g) = (14.0, robot.fluid.gravity_m_s2);
+    let lift = robot.fluid.density_kg_m3 * g * robot.body.buoyancy_volume_m3;
+    for (roll, pitch, yaw) in [
+        (0.0, 0.0, 0.0),
+        (0.3, -0.7, 2.0),
+        (-2.5, 1.2, -0.4),
+        (std::f64::consts::PI, 0.0, 1.0),
+        (0.1, 1.5, 3.0),
+    ] {
+        let attitude = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+        let body = BodyState {
+            attitude,
+            ..BodyState::default()
+        };
+        let input = ForceInput::new(&robot, &kin, &body, 0.0);
+        let w = tursiops_hydro::Hydrostatics { mass_kg: m }.wrench(&input);
+        let down = attitude.inverse_transform_vector(&-Vec3::z());
+        let buoyancy = -lift * down;
+        assert!(
+            (w.force - (m * g * down + buoyancy)).norm() < 1e-12,
+            "{roll} {pitch} {yaw}"
+        );
+        let torque = robot.body.centre_of_buoyancy_m.cross(&buoyancy);
+        assert!((w.torque - torque).norm() < 1e-12, "{roll} {pitch} {yaw}");
+    }
+}
+
 /// Lighthill's trailing-edge reaction by hand: m = 241 kg/m, V = (0.3, 0, 0.1), level
 /// fluke (t = x, n = z): u = 0.3, w = 0.1, F = (1/2 m w^2, 0, -m w u) = (1.205, 0, -7.23).
 #[test]

@@ -195,6 +195,18 @@ fn rotated(frame: &Matrix3<f64>, axis: &Vec3, angle: f64) -> Matrix3<f64> {
     out
 }
 
+/// Whether `last` is `m` bit for bit: the same inputs, hence the same frame. Three
+/// integer compares without branches, cheaper than `PartialEq` on the `Option` (and it
+/// also treats a repeated NaN or signed zero as the same input, which it is).
+#[inline]
+fn same_motion(last: Option<&JointMotion>, m: &JointMotion) -> bool {
+    last.is_some_and(|l| {
+        (l.angle_rad.to_bits() == m.angle_rad.to_bits())
+            & (l.rate_rad_s.to_bits() == m.rate_rad_s.to_bits())
+            & (l.stroke_time_s.to_bits() == m.stroke_time_s.to_bits())
+    })
+}
+
 /// Rodrigues' rotation matrix about the unit `axis` by `angle`.
 #[inline]
 fn rotation(axis: &Vec3, angle: f64) -> Matrix3<f64> {
@@ -279,7 +291,7 @@ impl Kinematics {
             };
             let m = motions.get(jd.joint).copied().unwrap_or_default();
             let p = &done[jd.parent].1;
-            if !p.changed && child.motion == Some(m) {
+            if !p.changed && same_motion(child.motion.as_ref(), &m) {
                 child.changed = false;
                 continue;
             }
