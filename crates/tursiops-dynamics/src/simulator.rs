@@ -1,4 +1,4 @@
-use nalgebra::{Quaternion, UnitQuaternion};
+use nalgebra::UnitQuaternion;
 use tursiops_hydro::{BodyState, ForceInput, ForceModel, Wrench};
 use tursiops_robot::{JointMotion, JointTrajectory, Kinematics, Robot, Vec3};
 
@@ -120,19 +120,20 @@ fn derivative_at(
     let y = &state.0;
     let v = state.linear_velocity();
     let w = state.angular_velocity();
-    let q = Quaternion::new(y[3], y[4], y[5], y[6]);
     let (dv, dw) = dynamics.accelerations(&v, &w, wrench);
     let dx: Vec3 = att * v;
-    let dq = q * Quaternion::new(0.0, w.x, w.y, w.z) * 0.5;
-    let mut d = StateVector::zeros();
-    d.fixed_rows_mut::<3>(0).copy_from(&dx);
-    d[3] = dq.w;
-    d[4] = dq.i;
-    d[5] = dq.j;
-    d[6] = dq.k;
-    d.fixed_rows_mut::<3>(7).copy_from(&dv);
-    d.fixed_rows_mut::<3>(10).copy_from(&dw);
-    d
+    // dq/dt = q (0, omega) / 2, the Hamilton product written out (on the stored q, not
+    // its normalisation, as the integrators advance it).
+    let (qw, qx, qy, qz) = (y[3], y[4], y[5], y[6]);
+    let dq = [
+        0.5 * (-qx * w.x - qy * w.y - qz * w.z),
+        0.5 * (qw * w.x + qy * w.z - qz * w.y),
+        0.5 * (qw * w.y + qz * w.x - qx * w.z),
+        0.5 * (qw * w.z + qx * w.y - qy * w.x),
+    ];
+    StateVector::from([
+        dx.x, dx.y, dx.z, dq[0], dq[1], dq[2], dq[3], dv.x, dv.y, dv.z, dw.x, dw.y, dw.z,
+    ])
 }
 
 /// A body coasting with no external force: the exact test problem of the Kirchhoff

@@ -162,36 +162,46 @@ struct JointData {
     origin_rot: Matrix3<f64>,
     origin_t: Vec3,
     axis: Vec3,
+    /// `axis_plan(axis)`.
+    plan: AxisPlan,
     movable: bool,
 }
 
-/// `frame * R(axis, angle)`: for an axis along a coordinate axis (every joint of the
-/// dolphin) two of the frame's columns are mixed by the angle's sine and cosine and the
-/// third kept, a third of the general product; any other axis takes Rodrigues' matrix and
-/// the full product.
-#[inline]
-fn rotated(frame: &Matrix3<f64>, axis: &Vec3, angle: f64) -> Matrix3<f64> {
-    let (s, c) = crate::sin_cos(angle);
+/// How [`rotated`] turns a frame about a joint axis: for an axis along a coordinate axis
+/// (every joint of the dolphin), `(i, j, sign)`, column i turning towards column j about
+/// the third; `None` for any other axis. Fixed by the axis, so found once per joint.
+type AxisPlan = Option<(usize, usize, f64)>;
+
+/// The [`AxisPlan`] of a unit `axis`.
+fn axis_plan(axis: &Vec3) -> AxisPlan {
     let (x, y, z) = (axis.x, axis.y, axis.z);
-    // (i, j, k, sign): R turns column i towards column j about column k.
-    let plan = if x == 0.0 && y == 0.0 && z.abs() == 1.0 {
-        Some((0, 1, 2, z))
+    if x == 0.0 && y == 0.0 && z.abs() == 1.0 {
+        Some((0, 1, z))
     } else if z == 0.0 && x == 0.0 && y.abs() == 1.0 {
-        Some((2, 0, 1, y))
+        Some((2, 0, y))
     } else if y == 0.0 && z == 0.0 && x.abs() == 1.0 {
-        Some((1, 2, 0, x))
+        Some((1, 2, x))
     } else {
         None
-    };
-    let Some((i, j, k, sign)) = plan else {
+    }
+}
+
+/// `frame * R(axis, angle)`: for an axis along a coordinate axis two of the frame's
+/// columns are mixed by the angle's sine and cosine and the third kept, a third of the
+/// general product; any other axis takes Rodrigues' matrix and the full product. `plan`
+/// is `axis_plan(axis)`.
+#[inline]
+fn rotated(frame: &Matrix3<f64>, plan: AxisPlan, axis: &Vec3, angle: f64) -> Matrix3<f64> {
+    let Some((i, j, sign)) = plan else {
         return frame * rotation(axis, angle);
     };
+    let (s, c) = crate::sin_cos(angle);
     let s = s * sign;
     let (ci, cj) = (frame.column(i), frame.column(j));
-    let mut out = Matrix3::zeros();
+    // The third column is the frame's own.
+    let mut out = *frame;
     out.set_column(i, &(ci * c + cj * s));
     out.set_column(j, &(cj * c - ci * s));
-    out.set_column(k, &frame.column(k));
     out
 }
 
@@ -258,6 +268,7 @@ impl Kinematics {
                     origin_rot: *j.origin.rotation.to_rotation_matrix().matrix(),
                     origin_t: j.origin.translation.vector,
                     axis: j.axis.into_inner(),
+                    plan: axis_plan(&j.axis.into_inner()),
                     movable: j.is_movable(),
                 };
                 (Some(jd), LinkFrame::default())
@@ -303,7 +314,7 @@ impl Kinematics {
                 child.origin = p.origin + p.rot * jd.origin_t;
                 child.vel = p.vel + p.omega.cross(&(child.origin - p.origin));
             }
-            child.rot = rotated(&child.r_joint, &jd.axis, m.angle_rad);
+            child.rot = rotated(&child.r_joint, jd.plan, &jd.axis, m.angle_rad);
             let rate = if jd.movable { m.rate_rad_s } else { 0.0 };
             child.omega = p.omega + child.axis * rate;
             let own_stroke = if rate != 0.0 {
@@ -378,7 +389,7 @@ mod tests {
                 9.5,
             ] {
                 let want = frame * rotation(&axis, angle);
-                let got = rotated(&frame, &axis, angle);
+                let got = rotated(&frame, axis_plan(&axis), &axis, angle);
                 assert!(
                     (want - got).abs().max() < 1e-15,
                     "{axis:?} {angle}: {got} vs {want}"
