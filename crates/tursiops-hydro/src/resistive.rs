@@ -168,7 +168,8 @@ impl Resistive {
 /// guessed from the spacing of the first two strips (the strips of [`Resistive::prepare`]
 /// are evenly spaced) and checked against the rows on either side, so that the answer is
 /// the binary search's exactly; the search runs only when the check fails (strips set by
-/// hand, unevenly). A dozen instructions instead of the search's seventy.
+/// hand, unevenly). About 45 instructions per evaluation against the search's 73
+/// (callgrind, standard case).
 #[inline]
 fn split_index(m: &[[f64; 6]], n: usize, x0: f64) -> usize {
     let first = m[0][0];
@@ -177,11 +178,11 @@ fn split_index(m: &[[f64; 6]], n: usize, x0: f64) -> usize {
     // instruction where usize does not.
     let t = ((x0 - first) / dx).max(0.0).min(n as i64 as f64);
     let k = t as i64;
-    // The least integer >= t.
+    // The least integer >= t, in 0..=n.
     let guess = (k + i64::from((k as f64) < t)) as usize;
     let below = |j: usize| m[j][0] < x0;
-    if (guess == 0 || below(guess - 1)) && (guess >= n || !below(guess)) {
-        guess.min(n)
+    if (guess == 0 || below(guess - 1)) && (guess == n || !below(guess)) {
+        guess
     } else {
         m[..n].partition_point(|row| row[0] < x0)
     }
