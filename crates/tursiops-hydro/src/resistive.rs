@@ -180,11 +180,12 @@ fn split_index(m: &[[f64; 6]], n: usize, x0: f64) -> usize {
     let k = t as i64;
     // The least integer >= t, in 0..=n.
     let guess = (k + i64::from((k as f64) < t)) as usize;
-    let below = |j: usize| m[j][0] < x0;
-    if (guess == 0 || below(guess - 1)) && (guess == n || !below(guess)) {
+    // The search's predicate, for the check and the fallback alike.
+    let below = |row: &[f64; 6]| row[0] < x0;
+    if (guess == 0 || below(&m[guess - 1])) && (guess == n || !below(&m[guess])) {
         guess
     } else {
-        m[..n].partition_point(|row| row[0] < x0)
+        m[..n].partition_point(below)
     }
 }
 
