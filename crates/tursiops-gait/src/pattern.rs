@@ -208,7 +208,11 @@ pub struct PatternGait {
     caudal_bias: f64,
     period_s: f64,
     /// [`PatternGait::drives`] without the labels, computed once: what `sample` follows.
-    table: [(Option<JointId>, Drive); 6],
+    /// The flag marks an oscillation whose frequency and phase are those of the last
+    /// oscillation before it (the caudal and inner pectoral fins of Patterns I and IV at
+    /// the default frequencies): it takes that one's sine and cosine, bit for bit the
+    /// same, instead of evaluating them again.
+    table: [(Option<JointId>, Drive, bool); 6],
 }
 
 /// The smallest period over which oscillations of all `frequencies_hz` repeat, s: the
@@ -323,17 +327,45 @@ pub(crate) fn oscillation(
     freq: f64,
     phase0: f64,
 ) -> JointMotion {
-    let omega = TAU * freq;
-    let phase = omega * t + phase0;
     if amplitude == 0.0 {
         // A held joint (an outer fin at amplitude ratio 0, say): no sine to evaluate.
-        return JointMotion {
-            angle_rad: s * bias,
-            rate_rad_s: ds * bias,
-            stroke_time_s: f64::INFINITY,
-        };
+        return held(s, ds, bias);
     }
-    let (sin, cos) = tursiops_robot::sin_cos(phase);
+    let omega = TAU * freq;
+    let phase = omega * t + phase0;
+    swinging(
+        s,
+        ds,
+        amplitude,
+        bias,
+        omega,
+        phase,
+        tursiops_robot::sin_cos(phase),
+    )
+}
+
+/// A joint held at `s(t) b`.
+#[inline]
+fn held(s: f64, ds: f64, bias: f64) -> JointMotion {
+    JointMotion {
+        angle_rad: s * bias,
+        rate_rad_s: ds * bias,
+        stroke_time_s: f64::INFINITY,
+    }
+}
+
+/// [`oscillation`] at angular frequency `omega` and `phase` (`omega t + phi_0`), given
+/// the phase's sine and cosine.
+#[inline]
+fn swinging(
+    s: f64,
+    ds: f64,
+    amplitude: f64,
+    bias: f64,
+    omega: f64,
+    phase: f64,
+    (sin, cos): (f64, f64),
+) -> JointMotion {
     JointMotion {
         angle_rad: s * (amplitude * sin + bias),
         rate_rad_s: ds * (amplitude * sin + bias) + s * amplitude * omega * cos,
@@ -486,10 +518,28 @@ impl PatternGait {
             mirror,
             caudal_bias: caudal_sign * p.caudal_bias_rad,
             period_s,
-            table: [(None, Drive::Offset { angle: 0.0 }); 6],
+            table: [(None, Drive::Offset { angle: 0.0 }, false); 6],
         };
         let drives = gait.drives();
-        gait.table = drives.map(|(id, drive, _)| (id, drive));
+        // The (frequency, phase) of the last oscillation, in bits: equal bits give the
+        // same phase at every time, hence the same sine.
+        let mut last: Option<(u64, u64)> = None;
+        gait.table = drives.map(|(id, drive, _)| {
+            let mut shares = false;
+            if let Drive::Oscillate {
+                amplitude,
+                frequency_hz,
+                phase_rad,
+                ..
+            } = drive
+                && amplitude != 0.0
+            {
+                let key = (frequency_hz.to_bits(), phase_rad.to_bits());
+                shares = last == Some(key);
+                last = Some(key);
+            }
+            (id, drive, shares)
+        });
         // Every commanded angle within its joint's limits, read from the same list of
         // drives that `sample` follows.
         for (id, drive, what) in drives {
@@ -617,30 +667,44 @@ impl JointTrajectory for PatternGait {
             *m = JointMotion::default();
         }
         let (s, ds) = ramp(t, self.params.ramp_s);
-        for &(id, drive) in &self.table {
-            let Some(slot) = id.and_then(|id| out.get_mut(id.0)) else {
-                continue;
-            };
-            *slot = match drive {
+        // The sine and cosine of the last oscillation's phase (see `table`).
+        let mut sin_cos = (0.0, 1.0);
+        for &(id, drive, shares_phase) in &self.table {
+            let motion = match drive {
+                Drive::Oscillate {
+                    amplitude, bias, ..
+                } if amplitude == 0.0 => held(s, ds, bias),
                 Drive::Oscillate {
                     amplitude,
                     bias,
                     frequency_hz,
                     phase_rad,
-                } => oscillation(t, s, ds, amplitude, bias, frequency_hz, phase_rad),
+                } => {
+                    let omega = TAU * frequency_hz;
+                    let phase = omega * t + phase_rad;
+                    if !shares_phase {
+                        sin_cos = tursiops_robot::sin_cos(phase);
+                    }
+                    swinging(s, ds, amplitude, bias, omega, phase, sin_cos)
+                }
                 Drive::Offset { angle } => JointMotion {
                     angle_rad: s * angle,
                     rate_rad_s: ds * angle,
                     stroke_time_s: if ds != 0.0 { t } else { f64::INFINITY },
                 },
             };
+            // Computed before the slot is looked up, so that a drive sharing this phase
+            // finds its sine even where the slot is missing.
+            if let Some(slot) = id.and_then(|id| out.get_mut(id.0)) {
+                *slot = motion;
+            }
         }
     }
 
     fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
         let ramp = self.params.ramp_s.max(0.0);
         let mut held = Some((0.0, 0.0));
-        for &(id, drive) in &self.table {
+        for &(id, drive, _) in &self.table {
             if id != Some(joint) {
                 continue;
             }
@@ -674,6 +738,61 @@ impl JointTrajectory for PatternGait {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A drive that shares the previous oscillation's sine gets exactly what evaluating
+    /// its own gives, and only drives of the same frequency and phase share: Pattern IV
+    /// at the default frequencies (caudal and inner flap both at 1 Hz, phase 0), at
+    /// different frequencies, and with the outer fin flapping half a cycle behind.
+    #[test]
+    fn shared_phases_are_the_drives_own() {
+        let robot = Robot::dolphin().expect("embedded dolphin");
+        let cases = [(1.0, 1.0, 0.0, 1), (1.0, 1.7, 0.0, 0), (1.0, 1.0, 0.5, 1)];
+        for (caudal_hz, pectoral_hz, ratio, sharing) in cases {
+            let params = GaitParams {
+                pattern: Pattern::HeadAndFins,
+                caudal_frequency_hz: caudal_hz,
+                pectoral_frequency_hz: pectoral_hz,
+                outer_amplitude_ratio: ratio,
+                head_offset_rad: 0.3,
+                ramp_s: 2.0,
+                ..GaitParams::default()
+            };
+            let gait = PatternGait::new(&robot, params).expect("valid gait");
+            let flagged = gait.table.iter().filter(|(_, _, shares)| *shares).count();
+            assert_eq!(
+                flagged, sharing,
+                "{caudal_hz} Hz, {pectoral_hz} Hz, ratio {ratio}"
+            );
+            let mut out = vec![JointMotion::default(); robot.joints().len()];
+            for t in [0.0, 0.37, 1.5, 2.0, 7.25, 130.9] {
+                gait.sample(t, &mut out);
+                let (s, ds) = ramp(t, params.ramp_s);
+                for &(id, drive, _) in &gait.table {
+                    let (
+                        Some(id),
+                        Drive::Oscillate {
+                            amplitude,
+                            bias,
+                            frequency_hz,
+                            phase_rad,
+                        },
+                    ) = (id, drive)
+                    else {
+                        continue;
+                    };
+                    let own = oscillation(t, s, ds, amplitude, bias, frequency_hz, phase_rad);
+                    let got = out[id.0];
+                    assert_eq!(got.angle_rad.to_bits(), own.angle_rad.to_bits(), "t = {t}");
+                    assert_eq!(
+                        got.rate_rad_s.to_bits(),
+                        own.rate_rad_s.to_bits(),
+                        "t = {t}"
+                    );
+                    assert_eq!(got.stroke_time_s, own.stroke_time_s, "t = {t}");
+                }
+            }
+        }
+    }
 
     /// The two-addition floor is `f64::floor` on integers, half-integers, their
     /// neighbours, both signs and the fallback range.
