@@ -671,9 +671,12 @@ impl JointTrajectory for PatternGait {
         let mut sin_cos = (0.0, 1.0);
         for &(id, drive, shares_phase) in &self.table {
             let motion = match drive {
+                // A held joint (amplitude 0, either sign): no sine.
                 Drive::Oscillate {
-                    amplitude, bias, ..
-                } if amplitude == 0.0 => held(s, ds, bias),
+                    amplitude: 0.0,
+                    bias,
+                    ..
+                } => held(s, ds, bias),
                 Drive::Oscillate {
                     amplitude,
                     bias,
