@@ -256,19 +256,21 @@ impl Resistive {
             let v_perp = v - axis * v_axial;
             let side_area = head.reynolds_length_m * robot.body.height_m;
             let h = robot.body.height_m;
+            let mut f = quad(self.head_cross_flow, side_area, rho, v_perp)
+                + quad_along(self.body_axial, head.area_m2, rho, axis, v_axial);
             // Allen and Perkins's potential term: twice the base section's lateral
-            // apparent area pi H^2 / 4, times (a.V) V_perp.
-            let potential = -0.5
-                * rho
-                * self.head_potential
-                * std::f64::consts::FRAC_PI_2
-                * h
-                * h
-                * v_axial
-                * v_perp;
-            let f = quad(self.head_cross_flow, side_area, rho, v_perp)
-                + quad_along(self.body_axial, head.area_m2, rho, axis, v_axial)
-                + potential;
+            // apparent area pi H^2 / 4, times (a.V) V_perp. Off (Taylor's theory alone,
+            // the default) it costs nothing.
+            if self.head_potential != 0.0 {
+                f += v_perp
+                    * (-0.5
+                        * rho
+                        * self.head_potential
+                        * std::f64::consts::FRAC_PI_2
+                        * h
+                        * h
+                        * v_axial);
+            }
             sink("head_resistive", Wrench::at_point(f, k.position_m));
         }
         if self.body_cross_flow == 0.0 && self.body_axial == 0.0 {
