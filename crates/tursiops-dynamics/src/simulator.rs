@@ -121,6 +121,9 @@ fn derivative_at(
     let v = state.linear_velocity();
     let w = state.angular_velocity();
     let (dv, dw) = dynamics.accelerations(&v, &w, wrench);
+    if dynamics.options().planar {
+        return planar_derivative(y, att, &v, &w, &dv, &dw);
+    }
     let dx: Vec3 = att * v;
     // dq/dt = q (0, omega) / 2, the Hamilton product written out (on the stored q, not
     // its normalisation, as the integrators advance it).
@@ -133,6 +136,48 @@ fn derivative_at(
     ];
     StateVector::from([
         dx.x, dx.y, dx.z, dq[0], dq[1], dq[2], dq[3], dv.x, dv.y, dv.z, dw.x, dw.y, dw.z,
+    ])
+}
+
+/// [`derivative_at`] in the planar mode, where heave, roll and pitch are held at zero
+/// (`z`, the quaternion's x and y parts, `w`, `p` and `q`; the planar accelerations of
+/// eq. 50 already take them so): the attitude is `(q_w, 0, 0, q_z)` and
+/// `R v = v + q_w t + q_v x t` with `t = 2 q_v x v` (the rotation of a vector by a unit
+/// quaternion, as nalgebra computes it) has only its x and y parts, and
+/// `dq/dt = (-q_z r, 0, 0, q_w r) / 2`. The terms dropped are products with those zeros,
+/// so the x and y parts are the general formulas' to the bit.
+#[inline]
+fn planar_derivative(
+    y: &StateVector,
+    att: UnitQuaternion<f64>,
+    v: &Vec3,
+    w: &Vec3,
+    dv: &Vec3,
+    dw: &Vec3,
+) -> StateVector {
+    let q = att.quaternion();
+    let (qw, qz) = (q.w, q.k);
+    // t = 2 q_v x v = 2 (0 - q_z v_y, q_z v_x - 0, 0) and q_v x t = (0 - q_z t_y, q_z t_x - 0, 0).
+    let (tx, ty) = ((0.0 - qz * v.y) * 2.0, (qz * v.x - 0.0) * 2.0);
+    let dx = tx * qw + (0.0 - qz * ty) + v.x;
+    let dy = ty * qw + (qz * tx - 0.0) + v.y;
+    // The stored (not normalised) quaternion, as in the general case.
+    let (sw, sz) = (y[3], y[6]);
+    let r = w.z;
+    StateVector::from([
+        dx,
+        dy,
+        0.0,
+        0.5 * (-sz * r),
+        0.0,
+        0.0,
+        0.5 * (sw * r),
+        dv.x,
+        dv.y,
+        0.0,
+        0.0,
+        0.0,
+        dw.z,
     ])
 }
 

@@ -3,7 +3,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
 use nalgebra::{Matrix6, UnitQuaternion};
-use tursiops_dynamics::{BodyDynamics, DynamicsOptions, FreeBody, Rk4, State, integrate};
+use tursiops_dynamics::{
+    BodyDynamics, DynamicsOptions, FreeBody, Rk4, State, integrate, kirchhoff_derivative,
+};
 use tursiops_robot::{Robot, Vec3};
 
 fn dolphin_dynamics(options: DynamicsOptions) -> BodyDynamics {
@@ -109,4 +111,57 @@ fn divergence_is_reported_with_time_and_variable() {
         msg.contains("t = 0.000000 s") && msg.contains("yaw rate r"),
         "{msg}"
     );
+}
+
+/// The planar mode's kinematics (`dx/dt = R v`, `dq/dt = q (0, omega) / 2` with the zero
+/// terms dropped) are the 6-DOF formulas' to the bit on planar states: headings in every
+/// quadrant, both turning senses, the stored quaternion slightly off unit length as the
+/// integrators leave it between normalisations; and the planar accelerations are
+/// passed through with heave, roll and pitch exactly zero.
+#[test]
+fn planar_kinematics_are_the_general_formulas_bit_for_bit() {
+    let full = dolphin_dynamics(DynamicsOptions {
+        planar: false,
+        ..DynamicsOptions::default()
+    });
+    let planar = dolphin_dynamics(DynamicsOptions {
+        planar: true,
+        ..DynamicsOptions::default()
+    });
+    let wrench = tursiops_hydro::Wrench {
+        force: Vec3::new(0.7, -0.3, 0.0),
+        torque: Vec3::new(0.0, 0.0, 0.05),
+    };
+    for (k, heading) in [-3.0, -1.7, -0.4, 0.0, 0.9, 2.2, 3.1]
+        .into_iter()
+        .enumerate()
+    {
+        for (u, v, r) in [(0.3, 0.02, 0.2), (-0.1, -0.05, -0.4), (0.0, 0.0, 0.0)] {
+            let mut s = State::new(
+                Vec3::new(1.5, -0.7, 0.0),
+                UnitQuaternion::from_axis_angle(&Vec3::z_axis(), heading),
+                Vec3::new(u, v, 0.0),
+                Vec3::new(0.0, 0.0, r),
+            );
+            // Off unit length by a few ulp, as between two normalisations.
+            let stretch = 1.0 + (k as f64) * 3.0 * f64::EPSILON;
+            s.0[3] *= stretch;
+            s.0[6] *= stretch;
+            let general = kirchhoff_derivative(&full, &s, &wrench);
+            let got = kirchhoff_derivative(&planar, &s, &wrench);
+            for i in [0, 1, 3, 6] {
+                assert_eq!(
+                    got[i].to_bits(),
+                    general[i].to_bits(),
+                    "component {i}, heading {heading}, (u, v, r) = ({u}, {v}, {r})"
+                );
+            }
+            for i in [2, 4, 5, 9, 10, 11] {
+                assert_eq!(got[i], 0.0, "component {i}");
+            }
+            let (dv, dw) =
+                planar.accelerations(&s.linear_velocity(), &s.angular_velocity(), &wrench);
+            assert_eq!((got[7], got[8], got[12]), (dv.x, dv.y, dw.z));
+        }
+    }
 }
