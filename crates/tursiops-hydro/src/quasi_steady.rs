@@ -236,9 +236,9 @@ pub fn drag_coefficient(rho: f64, area: f64, length: f64, nu: f64, speed: f64) -
 /// With `x = m 2^e`, `m` in `[1, 2)`: `x^0.6 = m^0.6 2^(3e/5)`. `m^0.6` comes from a
 /// degree-5 Chebyshev fit on `[1, 2)` (relative error 1.3e-6), refined by one Halley step
 /// for `y^5 = m^3` (error cubed, below 1e-17 before rounding);
-/// `2^(3e/5) = 2^q 2^(r/5)` with `3e = 5q + r`, tabulated for every exponent
-/// ([`EXPONENT_SCALE`]). Zero, subnormal, infinite, NaN and negative arguments go to
-/// `powf`.
+/// `2^(3e/5) = 2^q 2^(r/5)` with `3e = 5q + r`, tabulated for every exponent (2048
+/// entries, built at compile time). Zero, subnormal, infinite, NaN and negative arguments
+/// go to `powf`.
 #[inline]
 #[must_use]
 pub fn pow_three_fifths(x: f64) -> f64 {
