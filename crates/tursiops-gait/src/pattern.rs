@@ -331,8 +331,7 @@ pub(crate) fn oscillation(
         // A held joint (an outer fin at amplitude ratio 0, say): no sine to evaluate.
         return held(s, ds, bias);
     }
-    let omega = TAU * freq;
-    let phase = omega * t + phase0;
+    let (omega, phase) = phase_at(t, freq, phase0);
     swinging(
         s,
         ds,
@@ -342,6 +341,13 @@ pub(crate) fn oscillation(
         phase,
         tursiops_robot::sin_cos(phase),
     )
+}
+
+/// The angular frequency `2 pi f` and the phase `2 pi f t + phi_0` at time `t`.
+#[inline]
+fn phase_at(t: f64, freq: f64, phase0: f64) -> (f64, f64) {
+    let omega = TAU * freq;
+    (omega, omega * t + phase0)
 }
 
 /// A joint held at `s(t) b`.
@@ -683,8 +689,7 @@ impl JointTrajectory for PatternGait {
                     frequency_hz,
                     phase_rad,
                 } => {
-                    let omega = TAU * frequency_hz;
-                    let phase = omega * t + phase_rad;
+                    let (omega, phase) = phase_at(t, frequency_hz, phase_rad);
                     if !shares_phase {
                         sin_cos = tursiops_robot::sin_cos(phase);
                     }
