@@ -315,8 +315,9 @@ pub fn wagner_factor(s: f64) -> f64 {
 /// `x.exp()` for `x <= 0`, inline and within 2 ulp of it: the libm call it replaces
 /// spilled every live vector register of the fin loop around it, twice per pectoral fin.
 /// `e^x = 2^n e^r` with `n` the nearest integer to `x / ln 2`
-/// ([`tursiops_robot::round_small`]), `r = x - n ln 2` in Cody and Waite's two parts (`|r| <= ln 2 / 2`), `e^r`
-/// by its Taylor series to `r^13` (truncation below 2e-17), and `2^n` built from its bits.
+/// ([`tursiops_robot::round_small`]), `r = x - n ln 2` in Cody and Waite's two parts
+/// (`|r| <= ln 2 / 2`), `e^r` by its Taylor series to `r^13` (truncation below 2e-17), and
+/// `2^n` built from its bits.
 /// Below -708 (where `2^n` would be subnormal) and for NaN it defers to `f64::exp`.
 #[inline]
 #[must_use]
