@@ -5,7 +5,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::bail;
-use clap::ValueEnum;
 use serde_json::json;
 use tursiops::calibrate::{Method, Setup, calibrate as fit, calibrated_model, validate as check};
 use tursiops::reference::Reference;
@@ -164,6 +163,15 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The minimiser of `--method` and its name on the command line (for the header of the
+/// file `calibrate` writes).
+fn method_of(m: MethodArg) -> (Method, &'static str) {
+    match m {
+        MethodArg::Lm => (Method::LevenbergMarquardt, "lm"),
+        MethodArg::NelderMead => (Method::NelderMead, "nelder-mead"),
+    }
+}
+
 pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     let reference = Reference::load(&a.data)?;
     let (robot, spec) = a.setup.load()?;
@@ -177,10 +185,8 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     setup.duration_s = a.duration_s;
     setup.window_s = Some(0.4 * a.duration_s);
     setup.norm_exponent = a.norm_exponent;
-    setup.method = match a.method {
-        MethodArg::Lm => Method::LevenbergMarquardt,
-        MethodArg::NelderMead => Method::NelderMead,
-    };
+    let (method, method_flag) = method_of(a.method);
+    setup.method = method;
     let free: Vec<String> = a
         .free
         .split(',')
@@ -232,9 +238,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                     .unwrap_or_default(),
                 a.free,
                 a.norm_exponent,
-                a.method
-                    .to_possible_value()
-                    .map_or_else(String::new, |v| v.get_name().to_owned()),
+                method_flag,
                 a.iterations,
                 a.duration_s
             )
@@ -296,4 +300,21 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::ValueEnum;
+
+    use super::*;
+
+    /// The name written into a calibrated file's header is the flag value that clap
+    /// accepts for the same minimiser, so the header's command runs again as written.
+    #[test]
+    fn method_names_are_the_flags_values() {
+        for &m in MethodArg::value_variants() {
+            let clap_name = m.to_possible_value().map(|v| v.get_name().to_owned());
+            assert_eq!(Some(method_of(m).1.to_owned()), clap_name, "{m:?}");
+        }
+    }
 }
