@@ -12,8 +12,8 @@
   (Ixx 0.363, Iyy 3.238, Izz 3.266 kg m^2 here). The appendage masses below are ASSUMED
   (head 0.60, each pectoral fin 0.12, caudal fluke 0.35, each intermediate joint link
   0.01 kg); the body link carries the rest (13.80 kg) with its centre of mass offset and its
-  inertia chosen so that the composite robot at rest has its centre of mass at the origin and
-  exactly the paper's total mass and inertia (tursiops robot prints the composite values).
+  inertia chosen so that the composite robot at rest (fins level) has its centre of mass at
+  the origin and exactly the paper's total mass and inertia (tursiops robot prints the composite values).
 
   Collision geometry is a coarse primitive approximation used by parry3d for the displaced
   volume (about 0.0151 m^3, close to the neutral-buoyancy 0.01502 m^3) and the fin areas.
@@ -21,9 +21,9 @@
 <robot name="robotic_dolphin">
   <link name="body">
     <inertial>
-      <origin xyz="-0.005365942029 0 0.000869565217" rpy="0 0 0"/>
+      <origin xyz="-0.006235507246 0 0" rpy="0 0 0"/>
       <mass value="13.80"/>
-      <inertia ixx="0.343770565" ixy="0" ixz="-0.001504391" iyy="3.079560467" iyz="0" izz="3.090754902"/>
+      <inertia ixx="0.343779" ixy="0" ixz="0" iyy="3.076409684601" iyz="0" izz="3.086395684601"/>
     </inertial>
     <collision>
       <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
@@ -66,12 +66,16 @@
     <limit lower="-0.3490658504" upper="0.3490658504" effort="10" velocity="3"/>
   </joint>
 
-  <!-- Pectoral fins: swing joint about the spanwise axis (y) at (px, +-pz, 0), then the flap
-       joint about the vertical axis (z) so that the fin sweeps front and back; fin centroid
-       ry outboard and rz below the joint. The right flap axis is -z so that equal joint
-       angles on both sides are mirror images. The swing range (+-120 deg, assumed: the
-       paper gives none) reaches the upright posture of the paper's eq. 22 (swing 90 deg)
-       with room to oscillate about it. -->
+  <!-- Pectoral fins, the paper's eqs. 3, 4 and 22. Swing joint about the spanwise axis (y)
+       at (px, +-pz, 0): it feathers the fin, level at swing 0 and upright (normal forward,
+       eq. 22 at theta_2 = 0) at swing 90 deg, so swing s is the paper's 90 deg - theta_2.
+       Flap joint on the swing link about the fin's chordwise axis (-x on the left, +x on the
+       right, so that equal joint angles are mirror images): an upright fin flaps front and
+       back about the vertical and its normal turns with the flap angle (eq. 22, theta_3);
+       a level fin flaps up and down. The fin centroid is ry outboard and rz along the chord
+       from the joint axis, (rz, ry, 0) in the level fin's frame, which is eq. 3's C_2 at
+       theta_2 = 90 deg. The swing range (+-120 deg, assumed: the paper gives none) reaches
+       the upright posture with room to oscillate about it. -->
   <link name="pectoral_left_swing_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -88,20 +92,20 @@
   </joint>
   <link name="pectoral_left_fin">
     <inertial>
-      <origin xyz="0 0.100 -0.050" rpy="0 0 0"/>
+      <origin xyz="0.050 0.100 0" rpy="0 0 0"/>
       <mass value="0.12"/>
-      <inertia ixx="0.00010" ixy="0" ixz="0" iyy="0.00003" iyz="0" izz="0.00013"/>
+      <inertia ixx="0.000401" ixy="0" ixz="0" iyy="0.000101" iyz="0" izz="0.000500"/>
     </inertial>
     <collision>
-      <origin xyz="0 0.100 -0.050" rpy="0 0 0"/>
-      <geometry><box size="0.200 0.100 0.010"/></geometry>
+      <origin xyz="0.050 0.100 0" rpy="0 0 0"/>
+      <geometry><box size="0.100 0.200 0.010"/></geometry>
     </collision>
   </link>
   <joint name="pectoral_left_flap" type="revolute">
     <parent link="pectoral_left_swing_link"/>
     <child link="pectoral_left_fin"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="-1 0 0"/>
     <limit lower="-1.0471975512" upper="1.0471975512" effort="5" velocity="15"/>
   </joint>
 
@@ -121,20 +125,20 @@
   </joint>
   <link name="pectoral_right_fin">
     <inertial>
-      <origin xyz="0 -0.100 -0.050" rpy="0 0 0"/>
+      <origin xyz="0.050 -0.100 0" rpy="0 0 0"/>
       <mass value="0.12"/>
-      <inertia ixx="0.00010" ixy="0" ixz="0" iyy="0.00003" iyz="0" izz="0.00013"/>
+      <inertia ixx="0.000401" ixy="0" ixz="0" iyy="0.000101" iyz="0" izz="0.000500"/>
     </inertial>
     <collision>
-      <origin xyz="0 -0.100 -0.050" rpy="0 0 0"/>
-      <geometry><box size="0.200 0.100 0.010"/></geometry>
+      <origin xyz="0.050 -0.100 0" rpy="0 0 0"/>
+      <geometry><box size="0.100 0.200 0.010"/></geometry>
     </collision>
   </link>
   <joint name="pectoral_right_flap" type="revolute">
     <parent link="pectoral_right_swing_link"/>
     <child link="pectoral_right_fin"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 -1"/>
+    <axis xyz="1 0 0"/>
     <limit lower="-1.0471975512" upper="1.0471975512" effort="5" velocity="15"/>
   </joint>
 

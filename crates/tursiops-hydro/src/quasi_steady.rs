@@ -7,13 +7,27 @@ use tursiops_robot::{ElementKinematics, Robot, Side, Surface, SurfaceRole, Vec3}
 
 use crate::model::{ForceInput, ForceModel, Wrench};
 
-/// How the lift coefficient depends on the angle of attack.
+/// How a fin's pressure force depends on its angle of attack.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum LiftLaw {
-    /// Thin finite wing (default): `L = 1/2 rho C_L S |V|^2`,
-    /// `C_L = 2 pi sin(alpha) AR / (AR + 2)` (Helmbold's low-aspect-ratio correction of
-    /// the thin-aerofoil slope), times the Wagner factor on pectoral fins (eq. 20).
+    /// A plate at every incidence (default), the force a flapping plate feels: a normal
+    /// force `C_N = a sin(alpha) cos(alpha) + C_N90 sin^2(alpha)` along the fin's normal
+    /// (Polhamus's potential-plus-separated-flow form, NASA TN D-3767, 1966; the resultant
+    /// on flapping plates is nearly normal to them, Dickinson, Lehmann and Sane, Science
+    /// 284, 1999), with `a = 2 pi AR / (AR + 2)` (Helmbold) times the Wagner factor and
+    /// `C_N90` the broadside coefficient; plus leading-edge suction
+    /// `C_S = eta a sin^2(alpha) cos^2(alpha)` along the chord towards the leading edge
+    /// while the leading edge meets the flow (none when the trailing edge leads). With
+    /// `eta = 1` and small `alpha` the resultant is the thin wing's lift `a alpha`
+    /// perpendicular to the inflow; at 90 degrees the lift vanishes and the force is the
+    /// broadside drag `C_N90`. Continuous in the angle and in the velocity.
     #[default]
+    Plate,
+    /// Thin finite wing: `L = 1/2 rho C_L S |V|^2`,
+    /// `C_L = 2 pi sin(alpha) AR / (AR + 2)` (Helmbold's low-aspect-ratio correction of
+    /// the thin-aerofoil slope), times the Wagner factor on pectoral fins (eq. 20), at
+    /// every incidence: no stall, so an upright fin's lift follows the sign of a small
+    /// sideways inflow.
     ThinWing,
     /// Flat plate with normal-force stall: `C_L = 2 pi sin(alpha) cos(alpha)`, which
     /// vanishes smoothly at 90 degrees.
@@ -96,6 +110,14 @@ pub struct QuasiSteady {
     /// `C_Di = C_L^2 / (pi AR e)` along the inflow (Prandtl's lifting-line result); 0 (the
     /// paper) leaves it out.
     pub induced_drag_efficiency: f64,
+    /// Broadside normal-force coefficient `C_N90` of the [`LiftLaw::Plate`] law: the
+    /// drag of a plate normal to the flow (1.17-1.2 for plates of aspect ratio 1-5, 2.0
+    /// in two dimensions; Hoerner, Fluid-Dynamic Drag, 1965, ch. 3).
+    pub normal_force_coefficient: f64,
+    /// Leading-edge suction efficiency `eta` of the [`LiftLaw::Plate`] law, 0 (a sharp
+    /// edge: the force stays normal to the plate, as on flapping plates) to 1 (attached
+    /// flow round a rounded leading edge, thin-aerofoil theory).
+    pub leading_edge_suction: f64,
     /// The robot's constants, precomputed by [`QuasiSteady::prepare`]; computed per
     /// evaluation when empty (the default) or when they do not match the robot
     /// evaluated. Opaque: leave it at its default and call `prepare`.
@@ -199,6 +221,8 @@ impl Default for QuasiSteady {
             moment_damping_n_m_s2: Vec3::new(0.05, 0.5, 0.5),
             drag_scale: 1.0,
             induced_drag_efficiency: 0.0,
+            normal_force_coefficient: 1.17,
+            leading_edge_suction: 1.0,
             prepared: PreparedConstants::default(),
         }
     }
@@ -436,7 +460,18 @@ impl QuasiSteady {
         let u2 = inflow.norm_squared();
         let mut lift = Vec3::zeros();
         let mut induced = Vec3::zeros();
-        if u2 > 0.0 {
+        if self.lift_law == LiftLaw::Plate {
+            if u2 > 0.0 {
+                let (lift_plate, cl) = self.plate(surface, c, k, inflow, u2);
+                lift = lift_plate;
+                if self.induced_drag_efficiency > 0.0 {
+                    // C_Di = C_L^2 / (pi AR e) along -U^, with C_L the circulatory
+                    // normal force's coefficient.
+                    let cdi = cl * cl * c.inv_pi_ar * inv_e;
+                    induced = inflow * (-c.half_rho_area * u2.sqrt() * cdi);
+                }
+            }
+        } else if u2 > 0.0 {
             // With a = n.U, w = |U|^2 n - a U is |U|^2 (n - (n.U^) U^): the lift's direction
             // (perpendicular to U, in the plane of n and U) unnormalised. Two short chains
             // of a square root and a division each, one for |w| and one for |U|, instead of
@@ -468,7 +503,8 @@ impl QuasiSteady {
                 let q = c.half_rho_area * u2;
                 // Lift coefficient C_L (eqs. 5, 18, 20 as decided in docs/MODEL.md).
                 let cl = match self.lift_law {
-                    LiftLaw::ThinWing => tau * sin_a * c.helmbold * wagner,
+                    // Handled by `plate` before this branch.
+                    LiftLaw::ThinWing | LiftLaw::Plate => tau * sin_a * c.helmbold * wagner,
                     // cos(alpha) = |n - (n.U^) U^| = |w| / |U|^2.
                     LiftLaw::FlatPlate => tau * sin_a * (w_norm / u2) * wagner,
                     LiftLaw::PaperEq5 => {
@@ -512,6 +548,51 @@ impl QuasiSteady {
             drag: drag + induced,
             pressure,
         }
+    }
+
+    /// The [`LiftLaw::Plate`] force of a fin whose chordwise inflow is `inflow`
+    /// (`u2 = |inflow|^2 > 0`), and the coefficient `a sin(alpha) cos(alpha)` of its
+    /// circulatory normal force.
+    ///
+    /// With `u_n = U.n` and `u_t = U.t` (`t` towards the leading edge; `U` the fin's
+    /// velocity through the water, so `u_t > 0` when the leading edge meets the flow),
+    /// `|U|^2 sin(alpha) cos(alpha) = |u_n| |u_t|` and `|U|^2 sin^2(alpha) = u_n^2`:
+    ///
+    /// `F = -1/2 rho S (a |u_t| u_n + C_N90 |u_n| u_n) n + 1/2 rho S eta a u_n^2
+    /// (u_t^2 / |U|^2) t` (the last term only for `u_t > 0`).
+    #[inline]
+    fn plate(
+        &self,
+        surface: &Surface,
+        c: &ElementConstants,
+        k: &ElementKinematics,
+        inflow: Vec3,
+        u2: f64,
+    ) -> (Vec3, f64) {
+        let un = k.normal.dot(&inflow);
+        let ut = k.chord.dot(&inflow);
+        let wagner = if surface.role == SurfaceRole::Pectoral {
+            match self.wagner_time {
+                WagnerTime::Semichords => {
+                    wagner_factor(c.semichords_per_m * u2.sqrt() * k.stroke_time_s)
+                }
+                WagnerTime::Paper => wagner_factor(u2.sqrt() * k.stroke_time_s),
+                WagnerTime::Off => 1.0,
+            }
+        } else {
+            1.0
+        };
+        // Circulatory slope a (Helmbold) with the Wagner growth (eq. 20).
+        let slope = std::f64::consts::TAU * c.helmbold * wagner;
+        let normal = -c.half_rho_area
+            * (slope * ut.abs() * un + self.normal_force_coefficient * un.abs() * un);
+        let suction = if ut > 0.0 {
+            c.half_rho_area * self.leading_edge_suction * slope * un * un * (ut * ut / u2)
+        } else {
+            0.0
+        };
+        let cl = slope * (un.abs() * ut.abs() / u2);
+        (k.normal * normal + k.chord * suction, cl)
     }
 
     /// Evaluates every component and hands it to `sink`; generic so that the total is

@@ -128,7 +128,7 @@ fn yes() -> bool {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QuasiSteadySpec {
-    /// `thin-wing` (default), `flat-plate` or `paper-eq5`.
+    /// `plate` (default), `thin-wing`, `flat-plate` or `paper-eq5`.
     #[serde(default)]
     pub lift_law: LiftLawSpec,
     /// `chordwise` (default) or `full` (paper literal).
@@ -151,6 +151,16 @@ pub struct QuasiSteadySpec {
     /// Oswald efficiency of the fins' induced drag; 0 (default, the paper) leaves it out.
     #[serde(default)]
     pub induced_drag_efficiency: f64,
+    /// Broadside normal-force coefficient of the `plate` law (default 1.17, Hoerner).
+    #[serde(default = "broadside")]
+    pub normal_force_coefficient: f64,
+    /// Leading-edge suction efficiency of the `plate` law, 0-1 (default 1).
+    #[serde(default = "one")]
+    pub leading_edge_suction: f64,
+}
+
+fn broadside() -> f64 {
+    1.17
 }
 
 /// Keys of a `type = "hydrostatics"` component (none yet; the mass and volume come from
@@ -180,7 +190,7 @@ macro_rules! choice {
     };
 }
 
-choice!(LiftLawSpec => LiftLaw { "thin-wing" => ThinWing, "flat-plate" => FlatPlate, "paper-eq5" => PaperEq5 });
+choice!(LiftLawSpec => LiftLaw { "plate" => Plate, "thin-wing" => ThinWing, "flat-plate" => FlatPlate, "paper-eq5" => PaperEq5 });
 choice!(LiftInflowSpec => LiftInflow { "chordwise" => Chordwise, "full" => Full });
 choice!(PressureLawSpec => PressureLaw { "cosine" => Cosine, "sign" => Sign, "off" => Off });
 choice!(WagnerTimeSpec => WagnerTime { "semichords" => Semichords, "paper" => Paper, "off" => Off });
@@ -304,6 +314,22 @@ impl ModelSpec {
                             "must be finite and not negative",
                         ));
                     }
+                    if !(q.normal_force_coefficient.is_finite()
+                        && q.normal_force_coefficient >= 0.0)
+                    {
+                        return Err(self.invalid(
+                            &format!("component[{i}].normal_force_coefficient"),
+                            q.normal_force_coefficient,
+                            "must be finite and not negative",
+                        ));
+                    }
+                    if !(0.0..=1.0).contains(&q.leading_edge_suction) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].leading_edge_suction"),
+                            q.leading_edge_suction,
+                            "must be between 0 and 1",
+                        ));
+                    }
                     let mut model = q.to_model();
                     if let Some(robot) = robot {
                         model.prepare(robot);
@@ -423,6 +449,8 @@ impl QuasiSteadySpec {
             moment_damping_n_m_s2: Vec3::from(self.moment_damping_n_m_s2),
             drag_scale: self.drag_scale,
             induced_drag_efficiency: self.induced_drag_efficiency,
+            normal_force_coefficient: self.normal_force_coefficient,
+            leading_edge_suction: self.leading_edge_suction,
             ..QuasiSteady::default()
         }
     }

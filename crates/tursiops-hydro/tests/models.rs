@@ -9,7 +9,7 @@ use std::path::Path;
 use nalgebra::UnitQuaternion;
 use proptest::prelude::*;
 use tursiops_hydro::{
-    BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady, Wrench, trailing_edge_force,
+    BodyState, ForceInput, ForceModel, LiftLaw, ModelSpec, QuasiSteady, Wrench, trailing_edge_force,
 };
 use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
 
@@ -46,10 +46,13 @@ fn caudal_components_match_eqs_5_to_16_by_hand() {
         ..BodyState::default()
     };
     let input = ForceInput::new(&robot, &kin, &body, 0.0);
-    let qs = QuasiSteady::default();
+    let qs = QuasiSteady {
+        lift_law: LiftLaw::ThinWing,
+        ..QuasiSteady::default()
+    };
     let speed = (0.3f64 * 0.3 + 0.05 * 0.05).sqrt();
     let cos_nv = 0.05 / speed;
-    // Lift (thin wing): 1/2 rho S |V|^2 2 pi sin(alpha) AR / (AR + 2), AR = 3.7, S = 0.083,
+    // Lift (the thin-wing law): 1/2 rho S |V|^2 2 pi sin(alpha) AR / (AR + 2), AR = 3.7, S = 0.083,
     // perpendicular to V in the x-z plane on the pressure side (down, tilted forward).
     let lift = 0.5 * 1000.0 * 0.083 * speed * speed * TAU * cos_nv * 3.7 / 5.7;
     let dir = Vec3::new(0.05, 0.0, -0.3) / speed;
@@ -287,7 +290,10 @@ fn pectoral_lift_and_drag_match_eqs_18_to_25_by_hand() {
         ..BodyState::default()
     };
     let input = ForceInput::new(&robot, &kin, &body, 0.0);
-    let qs = QuasiSteady::default();
+    let qs = QuasiSteady {
+        lift_law: LiftLaw::ThinWing,
+        ..QuasiSteady::default()
+    };
     // Lift: 1/2 rho S V^2 2 pi sin(0.2) AR/(AR+2), AR = 2, perpendicular to V in the x-z
     // plane; the fin moves along +x with its normal tilted forward, so lift points down.
     let lift = 0.5 * 1000.0 * 0.020 * 0.09 * TAU * 0.2f64.sin() * 2.0 / 4.0;

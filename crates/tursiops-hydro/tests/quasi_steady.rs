@@ -4,7 +4,7 @@
 
 use nalgebra::UnitQuaternion;
 use tursiops_hydro::{
-    BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady, Wrench, drag_coefficient,
+    BodyState, ForceInput, ForceModel, LiftLaw, ModelSpec, QuasiSteady, Wrench, drag_coefficient,
     pow_three_fifths, wagner_factor,
 };
 use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
@@ -169,11 +169,23 @@ fn reflected_state_gives_reflected_wrench() {
 }
 
 /// Drag, pressure and damping take energy out of the fluid-body system: the power of each
-/// at the element's own velocity is never positive.
+/// at the element's own velocity is never positive. The thin wing's lift does no work on
+/// the chordwise inflow; the plate law's force (normal force and suction together, with a
+/// suction efficiency of at most 1) does none that is positive.
 #[test]
 fn dissipative_components_never_do_positive_work() {
+    for law in [LiftLaw::Plate, LiftLaw::ThinWing] {
+        dissipation_with(law);
+    }
+}
+
+fn dissipation_with(law: LiftLaw) {
     let r = Robot::dolphin().unwrap();
-    let model = QuasiSteady::default();
+    let model = QuasiSteady {
+        lift_law: law,
+        leading_edge_suction: 1.0,
+        ..QuasiSteady::default()
+    };
     let n = r.joints().len();
     let mut seed = 12345u64;
     let mut rnd = || {
@@ -221,13 +233,18 @@ fn dissipative_components_never_do_positive_work() {
                 };
                 let v = body.point_velocity(&e.position_m, &e.velocity_m_s);
                 if name.ends_with("_lift") {
-                    // Lift is perpendicular to the chordwise inflow, so it does no work on it.
                     let inflow = v - e.span * e.span.dot(&v);
-                    assert!(
-                        w.force.dot(&inflow).abs() < 1e-9 * (1.0 + w.force.norm() * inflow.norm()),
-                        "{name}"
-                    );
-                    0.0
+                    let p = w.force.dot(&inflow);
+                    let tol = 1e-9 * (1.0 + w.force.norm() * inflow.norm());
+                    if law == LiftLaw::ThinWing {
+                        // Lift is perpendicular to the chordwise inflow: no work on it.
+                        assert!(p.abs() < tol, "{name}");
+                    }
+                    if law == LiftLaw::ThinWing {
+                        0.0
+                    } else {
+                        p - tol
+                    }
                 } else {
                     w.force.dot(&v)
                 }

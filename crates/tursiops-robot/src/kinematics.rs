@@ -101,6 +101,9 @@ pub struct ElementKinematics {
     pub normal: Vec3,
     /// Unit spanwise axis.
     pub span: Vec3,
+    /// Unit chordwise axis pointing to the leading edge (the surface's
+    /// `leading_edge_axis`, rotated with its link).
+    pub chord: Vec3,
     /// Angular velocity of the element relative to the body, rad/s.
     pub angular_velocity_rad_s: Vec3,
     /// Time since the element's current stroke began, s (see [`JointMotion`]).
@@ -114,6 +117,7 @@ impl Default for ElementKinematics {
             velocity_m_s: Vec3::zeros(),
             normal: Vec3::z(),
             span: Vec3::y(),
+            chord: Vec3::x(),
             angular_velocity_rad_s: Vec3::zeros(),
             stroke_time_s: f64::INFINITY,
         }
@@ -337,6 +341,7 @@ impl Kinematics {
                 velocity_m_s: f.vel + f.omega.cross(&(pos - f.origin)),
                 normal: f.rot * s.normal,
                 span: f.rot * s.span_axis,
+                chord: f.rot * s.leading_edge_axis,
                 angular_velocity_rad_s: f.omega,
                 stroke_time_s: f.stroke,
             };
@@ -352,6 +357,7 @@ impl Kinematics {
                 velocity_m_s: f.vel + f.omega.cross(&(pos - f.origin)),
                 normal: f.rot * Vec3::x(),
                 span: f.rot * Vec3::y(),
+                chord: f.rot * Vec3::z(),
                 angular_velocity_rad_s: f.omega,
                 stroke_time_s: f.stroke,
             };

@@ -148,6 +148,10 @@ pub struct Surface {
     pub normal: Vec3,
     /// Unit spanwise axis in the link frame (perpendicular to the normal).
     pub span_axis: Vec3,
+    /// Unit chordwise axis in the link frame, pointing from the trailing edge to the
+    /// leading edge: `span_axis x normal`, or its opposite, whichever points forward
+    /// (`x >= 0`) in the link frame. Derived at load, not read from the file.
+    pub leading_edge_axis: Vec3,
     /// Mean chord, m.
     pub chord_m: f64,
     /// Aspect ratio span^2 / area.
@@ -443,6 +447,7 @@ impl Robot {
                 centroid_m: finite3(hp, &k("centroid_m"), s.centroid_m)?,
                 normal,
                 span_axis: span,
+                leading_edge_axis: leading_edge_axis(normal, span),
                 chord_m: positive(hp, &k("chord_m"), s.chord_m)?,
                 aspect_ratio: positive(hp, &k("aspect_ratio"), s.aspect_ratio)?,
                 reynolds_length_m: positive(hp, &k("reynolds_length_m"), s.reynolds_length_m)?,
@@ -771,4 +776,12 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
         });
     }
     Ok((links, joints))
+}
+
+/// The chordwise unit vector from a fin's trailing edge to its leading edge in its link
+/// frame: perpendicular to `normal` and `span`, pointing forward (`x >= 0`), so that mirror
+/// images get mirror-image leading edges whichever way their span axes point.
+fn leading_edge_axis(normal: Vec3, span: Vec3) -> Vec3 {
+    let t = span.cross(&normal).normalize();
+    if t.x < 0.0 { -t } else { t }
 }

@@ -240,3 +240,155 @@ fn composite_of_links_and_inertia_about_the_centre_of_mass() {
     let dz = one.inertia_kg_m2[(2, 2)] - link.inertia_kg_m2[(2, 2)];
     assert!((dz - link.mass_kg * (c.x * c.x + c.y * c.y)).abs() < 1e-15);
 }
+
+/// The paper's eqs. 3, 4 and 22 for the left pectoral fin (joints 2, 3) and the right one
+/// (joints 4, 5), worked by hand and mapped to REP-103 (paper y -> z, paper z -> -y), at
+/// non-zero swing and flap angles and rates. tursiops' swing angle `s` is the paper's
+/// `90 deg - theta_2` (0 level, 90 deg upright); its flap angle is `theta_3` on the left
+/// and `-theta_5` on the right, so that equal joint angles are mirror images.
+#[test]
+fn pectoral_normals_and_centroids_follow_eqs_3_4_and_22_on_both_sides() {
+    let r = dolphin();
+    let (px, pz, ry, rz) = (0.120, 0.140, 0.100, 0.050);
+    let cases: [(f64, f64, f64, f64); 5] = [
+        (90.0, 0.0, 1.5, -2.0),
+        (90.0, 20.0, 0.0, 3.0),
+        (75.0, -30.0, 2.0, 1.0),
+        (30.0, 45.0, -1.2, 0.7),
+        (0.0, 10.0, 0.4, -0.9),
+    ];
+    for (s_deg, f_deg, s_rate, f_rate) in cases {
+        let mut m = vec![JointMotion::default(); r.joints().len()];
+        for side in ["left", "right"] {
+            let set = |m: &mut Vec<JointMotion>, name: &str, angle: f64, rate: f64| {
+                m[r.joint_id(name).unwrap().0] = JointMotion {
+                    angle_rad: angle,
+                    rate_rad_s: rate,
+                    stroke_time_s: 0.1,
+                };
+            };
+            set(
+                &mut m,
+                &format!("pectoral_{side}_swing"),
+                s_deg.to_radians(),
+                s_rate,
+            );
+            set(
+                &mut m,
+                &format!("pectoral_{side}_flap"),
+                f_deg.to_radians(),
+                f_rate,
+            );
+        }
+        let mut k = Kinematics::new(&r);
+        k.update(&r, &m);
+        // Left fin, paper joints 2 (swing) and 3 (flap).
+        let (t2, t3) = ((90.0 - s_deg).to_radians(), f_deg.to_radians());
+        let (d2, d3) = (-s_rate, f_rate);
+        let (s2, c2, s3, c3) = (t2.sin(), t2.cos(), t3.sin(), t3.cos());
+        // Eq. 22: n_2 = (c2 c3, s2 c3, -s3) in paper axes.
+        let n_left = Vec3::new(c2 * c3, s3, s2 * c3);
+        // Eq. 3 (first component with p_x, the erratum): r_2.
+        let r_left = Vec3::new(
+            px - ry * c2 * s3 + rz * s2,
+            pz + ry * c3,
+            -ry * s2 * s3 - rz * c2,
+        );
+        // Eq. 4: v_0^2.
+        let v_left = Vec3::new(
+            ry * d2 * s2 * s3 - ry * d3 * c2 * c3 + rz * d2 * c2,
+            -(ry * d3 * s3),
+            -ry * d2 * c2 * s3 - ry * d3 * s2 * c3 + rz * d2 * s2,
+        );
+        // Right fin, paper joints 4 (swing) and 5 (flap), theta_5 = -flap.
+        let (t4, t5) = (t2, -t3);
+        let (d4, d5) = (d2, -d3);
+        let (s4, c4, s5, c5) = (t4.sin(), t4.cos(), t5.sin(), t5.cos());
+        let n_right = Vec3::new(c4 * c5, s5, s4 * c5);
+        let r_right = Vec3::new(
+            px + ry * c4 * s5 + rz * s4,
+            -(pz + ry * c5),
+            ry * s4 * s5 - rz * c4,
+        );
+        // Eq. 4's v_0^3 with its second component's middle term's sign corrected (the
+        // printed `- r_y theta5_dot sin theta4 cos theta5` is not the derivative of eq. 3;
+        // docs/MODEL.md): the time derivative of r_3.
+        let v_right = Vec3::new(
+            -ry * d4 * s4 * s5 + ry * d5 * c4 * c5 + rz * d4 * c4,
+            ry * d5 * s5,
+            ry * d4 * c4 * s5 + ry * d5 * s4 * c5 + rz * d4 * s4,
+        );
+        let ctx = format!("swing {s_deg} deg, flap {f_deg} deg");
+        for (i, n, p, v) in [(1, n_left, r_left, v_left), (2, n_right, r_right, v_right)] {
+            let e = &k.surfaces[i];
+            assert!(
+                (e.normal - n).norm() < 1e-12,
+                "{ctx}, surface {i}: normal {:?} vs {n:?}",
+                e.normal
+            );
+            assert!(
+                (e.position_m - p).norm() < 1e-12,
+                "{ctx}, surface {i}: centroid {:?} vs {p:?}",
+                e.position_m
+            );
+            assert!(
+                (e.velocity_m_s - v).norm() < 1e-12,
+                "{ctx}, surface {i}: velocity {:?} vs {v:?}",
+                e.velocity_m_s
+            );
+        }
+        // Mirror images: y negated, x and z equal.
+        let mirror = Vec3::new(1.0, -1.0, 1.0);
+        let (a, b) = (&k.surfaces[1], &k.surfaces[2]);
+        assert!(
+            (a.normal.component_mul(&mirror) - b.normal).norm() < 1e-12,
+            "{ctx}"
+        );
+        assert!(
+            (a.position_m.component_mul(&mirror) - b.position_m).norm() < 1e-12,
+            "{ctx}"
+        );
+        assert!(
+            (a.chord.component_mul(&mirror) - b.chord).norm() < 1e-12,
+            "{ctx}"
+        );
+    }
+}
+
+/// Flapping an upright fin turns its normal (eq. 22: dn/d theta_3 != 0) and sweeps its
+/// centroid front and back; flapping a level fin moves it up and down.
+#[test]
+fn flapping_an_upright_fin_sweeps_it_front_and_back() {
+    let r = dolphin();
+    let swing = r.joint_id("pectoral_left_swing").unwrap().0;
+    let flap = r.joint_id("pectoral_left_flap").unwrap().0;
+    let at = |s: f64, f: f64, rate: f64| {
+        let mut m = vec![JointMotion::default(); r.joints().len()];
+        m[swing].angle_rad = s;
+        m[flap] = JointMotion {
+            angle_rad: f,
+            rate_rad_s: rate,
+            stroke_time_s: 0.1,
+        };
+        let mut k = Kinematics::new(&r);
+        k.update(&r, &m);
+        k.surfaces[1]
+    };
+    let up = std::f64::consts::FRAC_PI_2;
+    let (n0, n1) = (at(up, 0.0, 0.0).normal, at(up, 0.3, 0.0).normal);
+    assert!((n0 - Vec3::x()).norm() < 1e-12, "{n0:?}");
+    assert!(
+        (n1 - n0).norm() > 0.29,
+        "the normal turns with the flap angle"
+    );
+    let v = at(up, 0.0, 1.0).velocity_m_s;
+    assert!(
+        v.x.abs() > 0.09 && v.z.abs() < 1e-12,
+        "front and back: {v:?}"
+    );
+    let v = at(0.0, 0.0, 1.0).velocity_m_s;
+    assert!(
+        v.z.abs() > 0.09 && v.x.abs() < 1e-12,
+        "level fin flaps up and down: {v:?}"
+    );
+}
