@@ -74,8 +74,8 @@
        back about the vertical and its normal turns with the flap angle (eq. 22, theta_3);
        a level fin flaps up and down. The fin centroid is ry outboard and rz along the chord
        from the joint axis, (rz, ry, 0) in the level fin's frame, which is eq. 3's C_2 at
-       theta_2 = 90 deg. The swing range (+-120 deg, assumed: the paper gives none) reaches
-       the upright posture with room to oscillate about it. -->
+       theta_2 = 90 deg. The swing range (+-150 deg, assumed: the paper gives none) reaches
+       the upright posture with room to oscillate 60 deg about it. -->
   <link name="pectoral_left_swing_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -88,7 +88,7 @@
     <child link="pectoral_left_swing_link"/>
     <origin xyz="0.120 0.140 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.0943951024" upper="2.0943951024" effort="5" velocity="15"/>
+    <limit lower="-2.6179938780" upper="2.6179938780" effort="5" velocity="15"/>
   </joint>
   <link name="pectoral_left_fin">
     <inertial>
@@ -121,7 +121,7 @@
     <child link="pectoral_right_swing_link"/>
     <origin xyz="0.120 -0.140 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.0943951024" upper="2.0943951024" effort="5" velocity="15"/>
+    <limit lower="-2.6179938780" upper="2.6179938780" effort="5" velocity="15"/>
   </joint>
   <link name="pectoral_right_fin">
     <inertial>

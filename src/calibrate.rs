@@ -108,6 +108,22 @@ pub const PARAMETERS: &[Parameter] = &[
         lower: 0.05,
         upper: 2.0,
     },
+    // The plate law's broadside normal-force coefficient: 1.17-1.2 for plates of aspect
+    // ratio 1-5, 2.0 in two dimensions (Hoerner 1965, ch. 3).
+    Parameter {
+        name: "normal_force_coefficient",
+        location: "quasi-steady normal_force_coefficient",
+        lower: 1.1,
+        upper: 2.0,
+    },
+    // The plate law's leading-edge suction efficiency: 0 for a sharp edge, 1 for attached
+    // flow (thin-aerofoil theory).
+    Parameter {
+        name: "leading_edge_suction",
+        location: "quasi-steady leading_edge_suction",
+        lower: 0.0,
+        upper: 1.0,
+    },
     // Cross-flow drag coefficients of bluff sections lie within 0-2 (Hoerner 1965: a
     // circular cylinder about 1.2, a flat plate broadside 2.0); a wider bound let a fit
     // put 18.6 on the head, fitting numbers with an unphysical force.
@@ -293,7 +309,8 @@ impl Setup {
                 .ok_or_else(missing);
         }
         Ok(c.get(key).and_then(as_f64).unwrap_or(match key {
-            "drag_scale" | "virtual_mass_scale" => 1.0,
+            "drag_scale" | "virtual_mass_scale" | "leading_edge_suction" => 1.0,
+            "normal_force_coefficient" => 1.17,
             "head_cross_flow_coefficient" => c
                 .get("body_cross_flow_coefficient")
                 .and_then(as_f64)
@@ -374,6 +391,15 @@ impl Setup {
         head_deg: f64,
     ) -> Result<TurningMetrics, Error> {
         let mut sim = self.simulation(self.gait(pattern, freq_hz, head_deg)?)?;
+        if let Some(w) = self.window_s {
+            sim = sim.metrics_window_s(w);
+        }
+        Ok(sim.run()?.metrics)
+    }
+
+    /// Simulates `gait` as [`Setup::metrics`] does and returns its metrics.
+    pub fn metrics_of(&self, gait: GaitParams) -> Result<TurningMetrics, Error> {
+        let mut sim = self.simulation(gait)?;
         if let Some(w) = self.window_s {
             sim = sim.metrics_window_s(w);
         }

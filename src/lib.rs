@@ -15,12 +15,13 @@
 //! ```
 
 pub mod calibrate;
+pub mod checks;
 mod error;
 pub mod reference;
 mod simulation;
 
 pub use error::Error;
-pub use simulation::{Simulation, SimulationResult, Trajectory};
+pub use simulation::{ComponentDerivatives, Simulation, SimulationResult, Stability, Trajectory};
 
 pub use tursiops_dynamics as dynamics;
 pub use tursiops_gait as gait;

@@ -139,6 +139,7 @@ struct AnalyzeRecord {
     radius_m: Option<f64>,
     radius_bl: Option<f64>,
     speed_m_s: f64,
+    surge_m_s: f64,
     settled: bool,
     transient_s: f64,
     cycles: usize,
@@ -192,6 +193,7 @@ pub fn analyze(a: AnalyzeArgs) -> anyhow::Result<ExitCode> {
         radius_m: finite(m.radius_m),
         radius_bl: finite(m.radius_bl),
         speed_m_s: m.speed_m_s,
+        surge_m_s: m.surge_m_s,
         settled: m.settled,
         transient_s: m.transient_s,
         cycles: m.cycles,
@@ -215,6 +217,7 @@ pub fn analyze(a: AnalyzeArgs) -> anyhow::Result<ExitCode> {
             None => println!("  turning radius  inf (straight)"),
         }
         println!("  speed           {:.4} m/s", m.speed_m_s);
+        println!("  surge           {:.4} m/s", m.surge_m_s);
         println!(
             "  settled         {} (transient {:.1} s, {} cycles)",
             if m.settled { "yes" } else { "NO" },

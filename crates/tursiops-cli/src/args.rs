@@ -33,6 +33,9 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Fit named parameters of a model to reported series and/or measured points.
     Calibrate(CalibrateArgs),
+    /// Directional stability of steady swimming: the cycle-averaged surge-sway-yaw
+    /// equations linearised about their equilibrium (eigenvalues, manoeuvring criterion).
+    Stability(Box<StabilityArgs>),
     /// Steps per second on a standard case (dolphin, Pattern IV, 1 Hz, head 30 deg, dt 1 ms, 60 s).
     Bench(BenchArgs),
 }
@@ -367,6 +370,16 @@ pub struct GaitArgs {
         allow_negative_numbers = true
     )]
     pub initial_twist: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    #[command(flatten)]
+    pub gait: GaitArgs,
+    /// Print JSON: `eigenvalues` ([re, im] pairs, 1/s), `stable`, `criterion`,
+    /// `derivatives` and the per-component `components`.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

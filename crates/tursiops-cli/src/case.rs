@@ -282,7 +282,16 @@ impl Case {
     }
 
     pub fn run(&self) -> anyhow::Result<SimulationResult> {
-        let result = Simulation::new(self.robot.clone(), self.build_model()?)
+        Ok(self.simulation()?.run()?)
+    }
+
+    /// The linearised cycle-averaged dynamics about this case's steady state.
+    pub fn stability(&self) -> anyhow::Result<tursiops::Stability> {
+        Ok(self.simulation()?.stability()?)
+    }
+
+    fn simulation(&self) -> anyhow::Result<Simulation> {
+        let sim = Simulation::new(self.robot.clone(), self.build_model()?)
             .gait(self.params)
             .joint_names(self.joints.clone())
             .integrator(self.integrator)
@@ -290,9 +299,8 @@ impl Case {
             .initial_twist(self.twist)
             .tank(self.tank)
             .duration_s(self.duration_s)
-            .dt_s(self.dt_s)
-            .run()?;
-        Ok(result)
+            .dt_s(self.dt_s);
+        Ok(sim)
     }
 
     pub fn record(&self, r: &SimulationResult) -> RunRecord {
@@ -308,6 +316,7 @@ impl Case {
             radius_m: finite(m.radius_m),
             radius_bl: finite(m.radius_bl),
             speed_m_s: m.speed_m_s,
+            surge_m_s: m.surge_m_s,
             settled: m.settled,
             transient_s: m.transient_s,
             cycles: m.cycles,

@@ -12,7 +12,8 @@ use tursiops::SimulationResult;
 use tursiops::robot::JointKind;
 
 use crate::args::{
-    BenchArgs, Cli, Command, CompareArgs, IntegratorArg, RobotArgs, SimulateArgs, SweepArgs,
+    BenchArgs, Cli, Command, CompareArgs, IntegratorArg, RobotArgs, SimulateArgs, StabilityArgs,
+    SweepArgs,
 };
 use crate::case::{Case, Lists, case, load_model_spec, load_robot};
 use crate::output::{RunRecord, write_atomic};
@@ -28,6 +29,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Compare(a) => compare(*a),
         Command::Validate(a) => crate::validate::validate(a),
         Command::Calibrate(a) => crate::validate::calibrate(a),
+        Command::Stability(a) => stability(*a),
         Command::Bench(a) => bench(a),
     }
 }
@@ -96,6 +98,111 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         if !rec.settled {
             eprintln!(
                 "tursiops: warning: the yaw rate did not settle; metrics are of the last half of the run"
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(serde::Serialize)]
+struct StabilityRecord {
+    pattern: String,
+    model: String,
+    surge_m_s: f64,
+    sway_m_s: f64,
+    yaw_rate_rad_s: f64,
+    eigenvalues: Vec<[f64; 2]>,
+    stable: bool,
+    criterion: f64,
+    derivatives: Derivatives,
+    components: Vec<ComponentRecord>,
+    period_s: f64,
+}
+
+#[derive(serde::Serialize)]
+struct Derivatives {
+    y_v: f64,
+    y_r: f64,
+    n_v: f64,
+    n_r: f64,
+}
+
+impl From<[f64; 4]> for Derivatives {
+    fn from(d: [f64; 4]) -> Self {
+        Derivatives {
+            y_v: d[0],
+            y_r: d[1],
+            n_v: d[2],
+            n_r: d[3],
+        }
+    }
+}
+
+#[derive(serde::Serialize)]
+struct ComponentRecord {
+    name: String,
+    #[serde(flatten)]
+    derivatives: Derivatives,
+}
+
+fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
+    let (base, lists) = case(&a.gait)?;
+    let (f, h) = single(&lists)?;
+    let case = base.with(f, h);
+    let s = case.stability()?;
+    let rec = StabilityRecord {
+        pattern: case.params.pattern.label().to_string(),
+        model: case.model.name.clone(),
+        surge_m_s: s.equilibrium[0],
+        sway_m_s: s.equilibrium[1],
+        yaw_rate_rad_s: s.equilibrium[2],
+        eigenvalues: s.eigenvalues.clone(),
+        stable: s.stable,
+        criterion: s.criterion,
+        derivatives: s.derivatives.into(),
+        components: s
+            .components
+            .iter()
+            .map(|c| ComponentRecord {
+                name: c.name.clone(),
+                derivatives: c.derivatives.into(),
+            })
+            .collect(),
+        period_s: s.period_s,
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rec)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{} under {}: steady state u {:.4} m/s, v {:.4} m/s, r {:.4} rad/s (cycle-averaged, period {} s)",
+        rec.pattern, rec.model, rec.surge_m_s, rec.sway_m_s, rec.yaw_rate_rad_s, rec.period_s
+    );
+    println!("  eigenvalues (1/s):");
+    for [re, im] in &rec.eigenvalues {
+        println!("    {re:+.5} {im:+.5}i");
+    }
+    let d = &rec.derivatives;
+    println!(
+        "  Y_v {:+.4} N s/m, Y_r {:+.4} N s, N_v {:+.4} N s, N_r {:+.4} N m s",
+        d.y_v, d.y_r, d.n_v, d.n_r
+    );
+    println!(
+        "  criterion C = Y_v N_r - N_v Y_r = {:+.5}: {}",
+        rec.criterion,
+        if rec.stable {
+            "directionally stable (every eigenvalue decays)"
+        } else {
+            "unstable (an eigenvalue grows)"
+        }
+    );
+    println!("  per component (Y_v, Y_r, N_v, N_r):");
+    for c in &rec.components {
+        let d = &c.derivatives;
+        if [d.y_v, d.y_r, d.n_v, d.n_r].iter().any(|x| x.abs() > 1e-9) {
+            println!(
+                "    {:<22} {:+.4} {:+.4} {:+.4} {:+.4}",
+                c.name, d.y_v, d.y_r, d.n_v, d.n_r
             );
         }
     }
@@ -370,6 +477,7 @@ fn print_record(r: &RunRecord) {
     println!("  yaw rate            {:.4} rad/s", r.yaw_rate_rad_s);
     println!("  turning radius      {radius}");
     println!("  speed               {:.4} m/s", r.speed_m_s);
+    println!("  surge               {:.4} m/s", r.surge_m_s);
     println!(
         "  settled             {} (transient {:.1} s, {} cycles of {:.3} s averaged)",
         if r.settled { "yes" } else { "NO" },

@@ -20,6 +20,8 @@ pub struct RunRecord {
     pub radius_m: Option<f64>,
     pub radius_bl: Option<f64>,
     pub speed_m_s: f64,
+    /// Signed mean surge: negative when the robot swims tail first.
+    pub surge_m_s: f64,
     pub settled: bool,
     pub transient_s: f64,
     pub cycles: usize,

@@ -52,6 +52,10 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     const KICK_RAD_S: f64 = 0.05;
     let kicked = setup.straight_line_kick(KICK_RAD_S)?;
     let self_turn = kicked.yaw_rate_rad_s.abs() > 0.1 * KICK_RAD_S;
+    // No knife-edges: the turn over fine steps of the fin posture and the head offset.
+    let continuity = tursiops::checks::continuity(&setup)?;
+    // The paper's statements about Pattern IV (held-out numbers are not used).
+    let iv = tursiops::checks::pattern_iv_statements(&setup)?;
     // Pattern I against II at the same frequencies: faster and tighter.
     let by_name = |n: &str| checks.iter().find(|c| c.name == n);
     let i_beats_ii = match (by_name("I"), by_name("II")) {
@@ -80,7 +84,19 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             "{}",
             serde_json::to_string_pretty(
                 &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst, "pattern_i_faster_and_tighter_than_ii": i_beats_ii,
-                    "straight_kick": {"kick_rad_s": KICK_RAD_S, "yaw_rate_rad_s": kicked.yaw_rate_rad_s, "settled": kicked.settled, "sustains_a_turn": self_turn}})
+                "straight_kick": {"kick_rad_s": KICK_RAD_S, "yaw_rate_rad_s": kicked.yaw_rate_rad_s, "settled": kicked.settled, "sustains_a_turn": self_turn},
+                "continuity": continuity.iter().map(|c| json!({"name": c.name, "setting": c.setting, "values": c.values, "yaw_rate_rad_s": c.yaw_rates, "worst_relative_step": c.worst_relative_step, "holds": c.holds})).collect::<Vec<_>>(),
+                "pattern_iv": {
+                    "iv": {"yaw_rate_rad_s": iv.iv.yaw_rate_rad_s, "radius_m": finite(iv.iv.radius_m)},
+                    "iii_head_30": {"yaw_rate_rad_s": iv.iii.yaw_rate_rad_s, "radius_m": finite(iv.iii.radius_m)},
+                    "i_1_hz": {"yaw_rate_rad_s": iv.i.yaw_rate_rad_s, "radius_m": finite(iv.i.radius_m)},
+                    "iv_a": iv.iv_a.iter().map(|(h, m)| json!({"head_offset_deg": h, "yaw_rate_rad_s": m.yaw_rate_rad_s, "radius_m": finite(m.radius_m)})).collect::<Vec<_>>(),
+                    "iv_b": iv.iv_b.iter().map(|(f, m)| json!({"pectoral_frequency_hz": f, "yaw_rate_rad_s": m.yaw_rate_rad_s, "radius_m": finite(m.radius_m)})).collect::<Vec<_>>(),
+                    "faster_than_single_patterns": iv.faster_than_single_patterns,
+                    "tighter_than_single_patterns": iv.tighter_than_single_patterns,
+                    "head_moves_radius_more": iv.head_moves_radius_more,
+                    "frequency_moves_yaw_rate_more": iv.frequency_moves_yaw_rate_more,
+                }})
             )?
         );
     } else {
@@ -150,6 +166,39 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             } else {
                 "directionally stable"
             }
+        );
+        println!("continuity (neighbouring yaw rates within 10% of their mean, same sign):");
+        for c in &continuity {
+            let list: Vec<String> = c.yaw_rates.iter().map(|w| format!("{w:.3}")).collect();
+            println!(
+                "  {:<24} {} {:>3}..{:<3}: {} (worst step {:.1}%): {}",
+                c.name,
+                c.setting,
+                c.values.first().copied().unwrap_or(0.0),
+                c.values.last().copied().unwrap_or(0.0),
+                list.join(" "),
+                100.0 * c.worst_relative_step,
+                if c.holds { "holds" } else { "BROKEN" }
+            );
+        }
+        let yn = |b: bool| if b { "yes" } else { "NO" };
+        println!(
+            "Pattern IV (head 30 deg, 1 Hz) {:.4} rad/s, {:.3} m; III (30 deg) {:.4} rad/s, {:.3} m; I (1 Hz) {:.4} rad/s, {:.3} m",
+            iv.iv.yaw_rate_rad_s,
+            iv.iv.radius_m,
+            iv.iii.yaw_rate_rad_s,
+            iv.iii.radius_m,
+            iv.i.yaw_rate_rad_s,
+            iv.i.radius_m
+        );
+        println!(
+            "  the paper's statements: IV faster than III and I: {}; on a smaller circle: {}; \
+             the head moves the radius more than the frequency (IV-a vs IV-b): {}; \
+             the frequency moves the yaw rate more: {}",
+            yn(iv.faster_than_single_patterns),
+            yn(iv.tighter_than_single_patterns),
+            yn(iv.head_moves_radius_more),
+            yn(iv.frequency_moves_yaw_rate_more)
         );
     }
     if let Some(x) = a.max_rel_error

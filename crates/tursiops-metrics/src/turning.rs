@@ -65,8 +65,13 @@ pub struct TurningMetrics {
     pub radius_m: f64,
     /// Radius in body lengths.
     pub radius_bl: f64,
-    /// Mean speed of the centre of mass over the steady cycles, m/s.
+    /// Mean speed of the centre of mass over the steady cycles, m/s (path length over
+    /// time: never negative).
     pub speed_m_s: f64,
+    /// Mean surge over the steady cycles, m/s: the path's displacement along the heading
+    /// over time, negative when the robot swims tail first. Without a heading column the
+    /// path's own direction is the heading, and it equals the speed.
+    pub surge_m_s: f64,
     /// Whether the cycle-mean yaw rate settled; when not, the metrics are of the last
     /// half of the run and should not be trusted.
     pub settled: bool,
@@ -260,6 +265,14 @@ pub fn turning_metrics(
         .sum();
     let dt = path.t[hi - 1] - path.t[lo];
     let speed = if dt > 0.0 { length / dt } else { 0.0 };
+    // Displacement along the heading, each segment projected on its mean heading.
+    let along: f64 = (lo + 1..hi)
+        .map(|i| {
+            let h = 0.5 * (heading[i - 1] + heading[i]);
+            (path.x[i] - path.x[i - 1]) * h.cos() + (path.y[i] - path.y[i - 1]) * h.sin()
+        })
+        .sum();
+    let surge = if dt > 0.0 { along / dt } else { 0.0 };
     // A path whose heading changes by less than 1e-6 rad over the window, or whose fitted
     // radius exceeds 1e4 times its own extent, is straight: the radius is infinite.
     let turned = (psi[cycles] - psi[first]).abs();
@@ -282,6 +295,7 @@ pub fn turning_metrics(
         radius_m: radius,
         radius_bl: radius / opts.body_length_m,
         speed_m_s: speed,
+        surge_m_s: surge,
         settled,
         transient_s: ta - t0,
         cycles: used,

@@ -9,6 +9,9 @@ use tursiops_robot::{JointTrajectory, Robot, Vec3};
 
 use crate::error::Error;
 
+mod stability;
+pub use stability::{ComponentDerivatives, Stability};
+
 /// A recorded trajectory, one row per recorded step (columns as vectors).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trajectory {

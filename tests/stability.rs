@@ -1,0 +1,51 @@
+//! `Simulation::stability` (the linearised cycle-averaged surge-sway-yaw equations) agrees
+//! with what a kicked straight run does.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+use tursiops::Simulation;
+
+#[test]
+fn straight_swimming_equilibrium_is_straight_and_its_verdict_matches_a_kicked_run() {
+    let s = Simulation::dolphin()
+        .unwrap()
+        .duration_s(60.0)
+        .stability()
+        .unwrap();
+    let [u, v, r] = s.equilibrium;
+    assert!(u > 0.05, "surge {u}");
+    assert!(v.abs() < 1e-9 && r.abs() < 1e-9, "sway {v}, yaw rate {r}");
+    assert_eq!(s.eigenvalues.len(), 3);
+    assert!(
+        s.eigenvalues
+            .iter()
+            .all(|z| z[0].is_finite() && z[1].is_finite())
+    );
+    // The criterion's sign is the sway-yaw pair's verdict (with Y_v, N_r < 0).
+    let [y_v, _, _, n_r] = s.derivatives;
+    assert!(y_v < 0.0 && n_r < 0.0, "{:?}", s.derivatives);
+    // The components and the inertial terms add up to the total.
+    for k in 0..4 {
+        let sum: f64 = s.components.iter().map(|c| c.derivatives[k]).sum();
+        assert!(
+            (sum - s.derivatives[k]).abs() < 1e-5 * s.derivatives[k].abs().max(1.0),
+            "derivative {k}: {sum} against {}",
+            s.derivatives[k]
+        );
+    }
+    // A kick of 0.005 rad/s from the equilibrium: it decays if stable, grows if not.
+    let kick = 0.005;
+    let m = Simulation::dolphin()
+        .unwrap()
+        .initial_twist([u, 0.0, 0.0, 0.0, 0.0, kick])
+        .duration_s(240.0)
+        .dt_s(2e-3)
+        .run()
+        .unwrap()
+        .metrics;
+    if s.stable {
+        assert!(m.yaw_rate_rad_s.abs() < 0.5 * kick, "stable, but {m:?}");
+    } else {
+        assert!(m.yaw_rate_rad_s.abs() > 2.0 * kick, "unstable, but {m:?}");
+    }
+}
