@@ -176,27 +176,28 @@ fn gait_defaults_of_the_library_match_the_default_model() {
 }
 
 /// The straight-line kick measures the turn a model holds on its own (docs/MODEL.md,
-/// "Directional instability"): the default model holds one near 0.25 rad/s; strong yaw
-/// moment damping (K_D = 50 N m s^2) shrinks it to a tenth at most. (Quadratic damping
-/// cannot remove it: the Munk moment's instability is linear.)
+/// "Hull manoeuvring forces and directional stability"): the default model holds one near
+/// 0.07 rad/s; strong yaw moment damping (K_D = 50 N m s^2) shrinks it to a fifth at
+/// most but does not remove it (quadratic damping against the Munk moment's linear
+/// instability).
 #[test]
 fn straight_line_kick_measures_the_self_sustained_turn() {
     let mut s = setup();
     s.duration_s = 300.0;
     s.window_s = None;
     let default = s.straight_line_kick(0.05).unwrap();
-    // Heavy yaw damping (the parameter's upper bound, a hundred times the default's)
+    // Heavy yaw damping (the parameter's upper bound, a thousand times the default's)
     // shrinks the self-sustained turn: quadratic damping against a linear instability
-    // cannot remove it, but leaves a tenth of it at most.
+    // cannot remove it.
     s.set("moment_damping_yaw", 50.0).unwrap();
     let damped = s.straight_line_kick(0.05).unwrap();
     assert!(
-        default.yaw_rate_rad_s > 0.1,
+        default.yaw_rate_rad_s > 0.05,
         "default: {}",
         default.yaw_rate_rad_s
     );
     assert!(
-        damped.yaw_rate_rad_s.abs() < 0.1 * default.yaw_rate_rad_s,
+        damped.yaw_rate_rad_s > 0.0 && damped.yaw_rate_rad_s < 0.2 * default.yaw_rate_rad_s,
         "damped: {} against {}",
         damped.yaw_rate_rad_s,
         default.yaw_rate_rad_s

@@ -50,8 +50,8 @@ fn rapier_and_rk4_agree_on_a_pattern_iii_turn_at_30_degrees() {
 fn with_tank_walls_a_600_s_straight_run_stays_inside_the_tank() {
     let robot = Robot::dolphin().unwrap();
     let model = ModelSpec::paper().unwrap().build(&robot).unwrap();
-    // Straight ahead at about 0.23 m/s: without walls it would leave the 6 m tank
-    // within 15 s.
+    // Straight ahead at about 0.26 m/s: without walls it would leave the 6 m tank
+    // within 15 s. With them it swims into the end wall and stays pressed against it.
     let gait = PatternGait::with_joints(
         &robot,
         GaitParams {
@@ -83,7 +83,13 @@ fn with_tank_walls_a_600_s_straight_run_stays_inside_the_tank() {
         travelled += (p - last).norm();
         last = p;
     }
-    assert!(travelled > 60.0, "swam only {travelled} m");
+    // From the tank's centre to the end wall is 3 m, less the nose's 0.5 m ahead of the
+    // centre of mass and the wall's contact.
+    let x = sim.state().position().x;
+    assert!(
+        travelled > 2.3 && x > 2.3 && x < 3.0,
+        "travelled {travelled} m, ended at x = {x} m"
+    );
 }
 
 /// A gait that hides which joints it holds, so the rapier backend keeps every joint.

@@ -162,7 +162,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             kicked.yaw_rate_rad_s,
             if kicked.settled { "" } else { " (not settled)" },
             if self_turn {
-                "the model sustains a turn on its own (docs/MODEL.md, \"Directional instability\")"
+                "the model sustains a turn on its own (directionally unstable: `tursiops stability`, docs/MODEL.md)"
             } else {
                 "directionally stable"
             }

@@ -448,7 +448,7 @@ fn forces_reports_a_breakdown_that_adds_up() {
     for want in [
         "caudal_lift",
         "caudal_drag",
-        "caudal_pressure",
+        "caudal_reactive",
         "pectoral_left_lift",
         "head_drag",
         "body_drag",
