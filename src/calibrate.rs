@@ -38,6 +38,11 @@ pub struct Parameter {
     pub lower: f64,
     /// Upper bound.
     pub upper: f64,
+    /// The range a physical value lies in, which may be narrower than the search bounds;
+    /// a fitted value outside it, or on a bound, is a finding (`calibrate` says so).
+    pub physical_range: [f64; 2],
+    /// Where the physical range comes from.
+    pub source: &'static str,
 }
 
 /// The parameters `calibrate` can fit.
@@ -47,66 +52,88 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "gait_defaults.caudal_frequency_hz",
         lower: 0.1,
         upper: 5.0,
+        physical_range: [0.3, 3.0],
+        source: "robotic dolphins and fish beat their tails at 0.3-3 Hz; the paper gives no value",
     },
     Parameter {
         name: "caudal_amplitude_deg",
         location: "gait_defaults.caudal_amplitude_deg",
         lower: 1.0,
         upper: 45.0,
+        physical_range: [1.0, 45.0],
+        source: "the caudal joint's limit in robots/dolphin.urdf (assumed +-45 deg; the paper gives no amplitude)",
     },
     Parameter {
         name: "flap_amplitude_deg",
         location: "gait_defaults.flap_amplitude_deg",
         lower: 0.0,
         upper: 60.0,
+        physical_range: [0.0, 60.0],
+        source: "the flap joint's limit in robots/dolphin.urdf (assumed +-60 deg; the paper gives no amplitude)",
     },
     Parameter {
         name: "swing_amplitude_deg",
         location: "gait_defaults.swing_amplitude_deg",
         lower: 0.0,
         upper: 60.0,
+        physical_range: [0.0, 60.0],
+        source: "the swing joint's room about the upright posture within its +-150 deg (robots/dolphin.urdf, assumed)",
     },
     Parameter {
         name: "outer_amplitude_ratio",
         location: "gait_defaults.outer_amplitude_ratio",
         lower: 0.0,
         upper: 1.0,
+        physical_range: [0.0, 1.0],
+        source: "by definition: the outer fin beats at most as widely as the inner one",
     },
     Parameter {
         name: "pectoral_phase_deg",
         location: "gait_defaults.pectoral_phase_deg",
         lower: -360.0,
         upper: 360.0,
+        physical_range: [-360.0, 360.0],
+        source: "one turn either way",
     },
     Parameter {
         name: "swing_bias_deg",
         location: "gait_defaults.swing_bias_deg",
         lower: -50.0,
         upper: 50.0,
+        physical_range: [-50.0, 50.0],
+        source: "the swing joint's room about its posture (robots/dolphin.urdf, assumed)",
     },
     Parameter {
         name: "pectoral_posture_deg",
         location: "gait_defaults.pectoral_posture_deg",
         lower: 0.0,
         upper: 90.0,
+        physical_range: [0.0, 90.0],
+        source: "level (0) to upright (90 deg, the paper's eq. 22)",
     },
     Parameter {
         name: "moment_damping_yaw",
         location: "quasi-steady moment_damping_n_m_s2[2]",
         lower: 0.0,
         upper: 50.0,
+        physical_range: [0.0, 1.6],
+        source: "at most the hull strips' own quadratic yaw damping, 1/2 rho C_cf integral of h |x|^3 dx = 1.6 N m s^2 (docs/MODEL.md)",
     },
     Parameter {
         name: "drag_scale",
         location: "quasi-steady drag_scale",
         lower: 0.05,
         upper: 20.0,
+        physical_range: [0.5, 2.0],
+        source: "a factor of two either way on eq. 32's empirical law, whose source the paper does not state",
     },
     Parameter {
         name: "induced_drag_efficiency",
         location: "quasi-steady induced_drag_efficiency",
         lower: 0.05,
         upper: 2.0,
+        physical_range: [0.5, 2.0],
+        source: "Oswald efficiency: 0.5-1 for a free low-aspect-ratio wing, up to 2 for a fin on a reflection plane (lifting-line theory)",
     },
     // The plate law's broadside normal-force coefficient: 1.17-1.2 for plates of aspect
     // ratio 1-5, 2.0 in two dimensions (Hoerner 1965, ch. 3).
@@ -115,6 +142,8 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "quasi-steady normal_force_coefficient",
         lower: 1.1,
         upper: 2.0,
+        physical_range: [1.1, 2.0],
+        source: "a plate broadside: 1.17-1.2 at aspect ratio 1-5, 2.0 in two dimensions (Hoerner, Fluid-Dynamic Drag, 1965, ch. 3)",
     },
     // The plate law's leading-edge suction efficiency: 0 for a sharp edge, 1 for attached
     // flow (thin-aerofoil theory).
@@ -123,6 +152,8 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "quasi-steady leading_edge_suction",
         lower: 0.0,
         upper: 1.0,
+        physical_range: [0.0, 1.0],
+        source: "by definition: 0 for a sharp edge, 1 for fully attached flow (thin-aerofoil theory)",
     },
     // Cross-flow drag coefficients of bluff sections lie within 0-2 (Hoerner 1965: a
     // circular cylinder about 1.2, a flat plate broadside 2.0); a wider bound let a fit
@@ -132,12 +163,16 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "resistive body_cross_flow_coefficient",
         lower: 0.0,
         upper: 2.0,
+        physical_range: [0.6, 1.2],
+        source: "a circular cylinder's 1.2 (subcritical), times Allen and Perkins's finite-length factor 0.5-1 (NACA Report 1048, 1951)",
     },
     Parameter {
         name: "fin_normal_drag_coefficient",
         location: "resistive fin_normal_drag_coefficient",
         lower: 0.0,
         upper: 5.0,
+        physical_range: [1.1, 2.0],
+        source: "a plate broadside: 1.17-1.2 at aspect ratio 1-5, 2.0 in two dimensions (Hoerner 1965)",
     },
     // Skin friction of a fin along its own plane (Hoerner 1965: a smooth plate at
     // Re ~ 1e5, 0.004-0.01 per side) and of the body along its axis, on the wetted area;
@@ -147,12 +182,16 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "resistive fin_tangential_drag_coefficient",
         lower: 0.0,
         upper: 0.2,
+        physical_range: [0.004, 0.02],
+        source: "skin friction of a smooth plate at Re ~ 1e5, 0.004-0.01 per side (Hoerner 1965)",
     },
     Parameter {
         name: "body_axial_friction_coefficient",
         location: "resistive body_axial_friction_coefficient",
         lower: 0.0,
         upper: 0.05,
+        physical_range: [0.0, 0.01],
+        source: "at most the ITTC-1957 friction line at the body's Re of 2e5 (0.0069) and some",
     },
     // Cross-flow drag coefficients of bluff sections lie within 0-2 (Hoerner 1965: a
     // circular cylinder about 1.2, a flat plate broadside 2.0); a wider bound let a fit
@@ -162,6 +201,8 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "resistive head_cross_flow_coefficient",
         lower: 0.0,
         upper: 2.0,
+        physical_range: [0.6, 1.2],
+        source: "as the body's: a cylinder's 1.2 times Allen and Perkins's finite-length factor (Hoerner 1965; NACA Report 1048)",
     },
     // Allen and Perkins's potential normal force of the inclined head, as a multiple of
     // slender-body theory's (1).
@@ -170,18 +211,24 @@ pub const PARAMETERS: &[Parameter] = &[
         location: "resistive head_potential_factor",
         lower: 0.0,
         upper: 2.0,
+        physical_range: [0.5, 1.0],
+        source: "the fraction of slender-body theory's potential force a real forebody keeps ((k2 - k1), Allen and Perkins 1951)",
     },
     Parameter {
         name: "munk_relief_fraction",
         location: "munk-relief fraction",
         lower: 0.0,
         upper: 1.0,
+        physical_range: [0.0, 0.5],
+        source: "viscous relief of the Munk moment on real hulls (Fossen 2011, sec. 6.4)",
     },
     Parameter {
         name: "virtual_mass_scale",
         location: "lighthill virtual_mass_scale",
         lower: 0.0,
         upper: 5.0,
+        physical_range: [0.54, 1.0],
+        source: "from the fluke's two-dimensional section, 2 c / s, to slender-body theory, 1 (docs/MODEL.md)",
     },
 ];
 
@@ -425,7 +472,7 @@ impl Setup {
     /// Directional stability of straight swimming: the straight gait, started at its
     /// cruising surge with a yaw rate of `kick_rad_s`, over the setup's duration. A model
     /// that is directionally stable ends with a yaw rate near zero; one that is not
-    /// sustains a turn on its own (docs/MODEL.md, "Directional instability"), and weak fin
+    /// sustains a turn on its own (docs/MODEL.md, "Hull manoeuvring forces and directional stability"), and weak fin
     /// asymmetries then all end in much the same turn.
     pub fn straight_line_kick(&self, kick_rad_s: f64) -> Result<TurningMetrics, Error> {
         let sim = self
@@ -1041,23 +1088,13 @@ pub fn calibrate(
 /// The setup's model file with a `[provenance]` table recording a calibration.
 pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &str) -> String {
     let mut t = setup.model.clone();
+    // One flat record: the fit that produced these values (an earlier fit's record is
+    // replaced, not nested; its file is the `start`).
+    t.remove("provenance");
     let mut prov = toml::Table::new();
     prov.insert(
         "start".into(),
         toml::Value::String(setup.model_path.display().to_string()),
-    );
-    // A model calibrated from a calibrated model keeps the record of the earlier fit.
-    if let Some(earlier) = t.remove("provenance") {
-        prov.insert("start_provenance".into(), earlier);
-    }
-    prov.insert(
-        "fitted".into(),
-        toml::Value::Array(
-            cal.names
-                .iter()
-                .map(|n| toml::Value::String(n.clone()))
-                .collect(),
-        ),
     );
     prov.insert(
         "data".into(),
@@ -1082,14 +1119,63 @@ pub fn calibrated_model(setup: &Setup, cal: &Calibration, data: &Path, when: &st
         )),
     );
     prov.insert("rms_relative_error".into(), toml::Value::Float(cal.rms));
-    let mut se = toml::Table::new();
-    for (n, s) in cal.names.iter().zip(&cal.std_errors) {
-        se.insert(
-            n.clone(),
-            toml::Value::Float(if s.is_finite() { *s } else { -1.0 }),
-        );
+    prov.insert("worst_relative_error".into(), toml::Value::Float(cal.worst));
+    let mut params = toml::Table::new();
+    for ((n, v), se) in cal.names.iter().zip(&cal.values).zip(&cal.std_errors) {
+        let mut e = toml::Table::new();
+        e.insert("value".into(), toml::Value::Float(*v));
+        // Not identifiable: no standard error (TOML has no NaN).
+        if se.is_finite() {
+            e.insert("standard_error".into(), toml::Value::Float(*se));
+        }
+        if let Ok(p) = parameter(n) {
+            e.insert("lower".into(), toml::Value::Float(p.lower));
+            e.insert("upper".into(), toml::Value::Float(p.upper));
+            e.insert(
+                "physical_range".into(),
+                toml::Value::Array(
+                    p.physical_range
+                        .iter()
+                        .map(|x| toml::Value::Float(*x))
+                        .collect(),
+                ),
+            );
+            e.insert("source".into(), toml::Value::String(p.source.into()));
+            let findings = findings(p, *v, *se);
+            if !findings.is_empty() {
+                e.insert("finding".into(), toml::Value::String(findings.join("; ")));
+            }
+        }
+        params.insert(n.clone(), toml::Value::Table(e));
     }
-    prov.insert("std_errors".into(), toml::Value::Table(se));
+    prov.insert("parameters".into(), toml::Value::Table(params));
     t.insert("provenance".into(), toml::Value::Table(prov));
+    // A table of strings, numbers and tables always serialises.
     toml::to_string(&t).unwrap_or_default()
+}
+
+/// What is wrong with a fitted value by the project's standards: outside its physical
+/// range, on a search bound, or with a standard error of half its value or more.
+#[must_use]
+pub fn findings(p: &Parameter, value: f64, standard_error: f64) -> Vec<String> {
+    let mut out = Vec::new();
+    let [lo, hi] = p.physical_range;
+    if value < lo || value > hi {
+        out.push(format!(
+            "outside its physical range [{lo}, {hi}] ({})",
+            p.source
+        ));
+    }
+    let tol = 1e-6 * (p.upper - p.lower).abs().max(1e-12);
+    if (value - p.lower).abs() <= tol || (value - p.upper).abs() <= tol {
+        out.push(format!("on its search bound [{}, {}]", p.lower, p.upper));
+    }
+    if !(standard_error.is_finite() && standard_error < 0.5 * value.abs()) {
+        out.push(if standard_error.is_finite() {
+            format!("standard error {standard_error:.3} is not below half the value")
+        } else {
+            "not identifiable from the data".into()
+        });
+    }
+    out
 }

@@ -322,6 +322,11 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 "  {:<28} {:>12.6} +- {:<12.3e} (start {:.6})",
                 n, cal.values[k], cal.std_errors[k], cal.initial[k]
             );
+            if let Ok(p) = tursiops::calibrate::parameter(n) {
+                for f in tursiops::calibrate::findings(p, cal.values[k], cal.std_errors[k]) {
+                    println!("    finding: {f}");
+                }
+            }
         }
         if cal.names.len() > 1 {
             println!("  correlations:");
