@@ -49,3 +49,55 @@ fn straight_swimming_equilibrium_is_straight_and_its_verdict_matches_a_kicked_ru
         assert!(m.yaw_rate_rad_s.abs() > 2.0 * kick, "unstable, but {m:?}");
     }
 }
+
+/// The positive control: a vertical fin aft of the centre of mass (a dorsal plate of
+/// 0.08 m^2 at x = -0.45 m, as a real dolphin's dorsal fin and tail stock supply) gives a
+/// restoring side force linear in the sideslip, and straight swimming becomes stable; a
+/// kick then decays.
+#[test]
+fn a_vertical_fin_aft_makes_straight_swimming_stable() {
+    let hydro = format!(
+        "{}\n[[surface]]\nlink = \"body\"\nrole = \"dorsal\"\narea_m2 = 0.08\n\
+         centroid_m = [-0.45, 0.0, 0.10]\nnormal = [0.0, 1.0, 0.0]\n\
+         span_axis = [0.0, 0.0, 1.0]\nchord_m = 0.2\naspect_ratio = 2.0\n\
+         reynolds_length_m = 0.2\n",
+        tursiops::robot::DOLPHIN_HYDRO
+    );
+    let robot = tursiops::Robot::from_strs(
+        tursiops::robot::DOLPHIN_URDF,
+        std::path::Path::new("dolphin.urdf"),
+        &hydro,
+        std::path::Path::new("dolphin-with-dorsal-fin.hydro.toml"),
+        "test",
+    )
+    .unwrap();
+    let spec = tursiops::ModelSpec::paper().unwrap();
+    let sim = || {
+        Simulation::new(robot.clone(), Box::new(spec.build(&robot).unwrap()))
+            .dynamics(tursiops::DynamicsOptions {
+                munk_moment: true,
+                planar: true,
+            })
+            .dt_s(2e-3)
+    };
+    let s = sim().duration_s(60.0).stability().unwrap();
+    assert!(s.stable, "{:?}", s.eigenvalues);
+    assert!(s.criterion > 0.0, "criterion {}", s.criterion);
+    let dorsal = s
+        .components
+        .iter()
+        .find(|c| c.name == "dorsal_lift")
+        .expect("the dorsal fin's share");
+    assert!(
+        dorsal.derivatives[2] > 0.0,
+        "dorsal N_v {:?}",
+        dorsal.derivatives
+    );
+    let m = sim()
+        .initial_twist([s.equilibrium[0], 0.0, 0.0, 0.0, 0.0, 0.05])
+        .duration_s(120.0)
+        .run()
+        .unwrap()
+        .metrics;
+    assert!(m.yaw_rate_rad_s.abs() < 1e-3, "kick did not decay: {m:?}");
+}
