@@ -154,32 +154,26 @@ fn bad_input_is_an_error() {
 #[test]
 fn surge_is_signed_and_speed_is_not() {
     let t: Vec<f64> = (0..=2000).map(|i| i as f64 * 0.01).collect();
+    let opts = MetricsOptions::new(1.0, 1.0);
+    let metrics = |x: &[f64], y: &[f64], yaw: &[f64]| {
+        turning_metrics(
+            &Path2 {
+                t: &t,
+                x,
+                y,
+                yaw: Some(yaw),
+            },
+            &opts,
+        )
+        .unwrap()
+    };
     let back: Vec<f64> = t.iter().map(|t| -0.2 * t).collect();
     let zeros = vec![0.0; t.len()];
-    let opts = MetricsOptions::new(1.0, 1.0);
-    let m = turning_metrics(
-        &Path2 {
-            t: &t,
-            x: &back,
-            y: &zeros,
-            yaw: Some(&zeros),
-        },
-        &opts,
-    )
-    .unwrap();
+    let m = metrics(&back, &zeros, &zeros);
     assert!((m.speed_m_s - 0.2).abs() < 1e-9, "{}", m.speed_m_s);
     assert!((m.surge_m_s + 0.2).abs() < 1e-9, "{}", m.surge_m_s);
     let facing = vec![std::f64::consts::PI; t.len()];
-    let m = turning_metrics(
-        &Path2 {
-            t: &t,
-            x: &back,
-            y: &zeros,
-            yaw: Some(&facing),
-        },
-        &opts,
-    )
-    .unwrap();
+    let m = metrics(&back, &zeros, &facing);
     assert!((m.surge_m_s - 0.2).abs() < 1e-9, "{}", m.surge_m_s);
     // A circle of radius 0.5 m at 0.4 rad/s, heading along the path.
     let (x, y): (Vec<f64>, Vec<f64>) = t
@@ -187,15 +181,6 @@ fn surge_is_signed_and_speed_is_not() {
         .map(|t| (0.5 * (0.4 * t).sin(), 0.5 - 0.5 * (0.4 * t).cos()))
         .unzip();
     let yaw: Vec<f64> = t.iter().map(|t| 0.4 * t).collect();
-    let m = turning_metrics(
-        &Path2 {
-            t: &t,
-            x: &x,
-            y: &y,
-            yaw: Some(&yaw),
-        },
-        &opts,
-    )
-    .unwrap();
+    let m = metrics(&x, &y, &yaw);
     assert!((m.surge_m_s - 0.2).abs() < 1e-4, "{}", m.surge_m_s);
 }
