@@ -19,7 +19,7 @@ use faer::linalg::solvers::Solve;
 use rayon::prelude::*;
 use tursiops_dynamics::{DynamicsOptions, IntegratorKind};
 use tursiops_gait::{GaitParams, GaitSpec, Pattern};
-use tursiops_hydro::ModelSpec;
+use tursiops_hydro::{ModelSpec, QuasiSteady};
 use tursiops_metrics::TurningMetrics;
 use tursiops_robot::Robot;
 
@@ -135,8 +135,6 @@ pub const PARAMETERS: &[Parameter] = &[
         physical_range: [0.5, 2.0],
         source: "Oswald efficiency: 0.5-1 for a free low-aspect-ratio wing, up to 2 for a fin on a reflection plane (lifting-line theory)",
     },
-    // The plate law's broadside normal-force coefficient: 1.17-1.2 for plates of aspect
-    // ratio 1-5, 2.0 in two dimensions (Hoerner 1965, ch. 3).
     Parameter {
         name: "normal_force_coefficient",
         location: "quasi-steady normal_force_coefficient",
@@ -145,8 +143,6 @@ pub const PARAMETERS: &[Parameter] = &[
         physical_range: [1.1, 2.0],
         source: "a plate broadside: 1.17-1.2 at aspect ratio 1-5, 2.0 in two dimensions (Hoerner, Fluid-Dynamic Drag, 1965, ch. 3)",
     },
-    // The plate law's leading-edge suction efficiency: 0 for a sharp edge, 1 for attached
-    // flow (thin-aerofoil theory).
     Parameter {
         name: "leading_edge_suction",
         location: "quasi-steady leading_edge_suction",
@@ -356,8 +352,9 @@ impl Setup {
                 .ok_or_else(missing);
         }
         Ok(c.get(key).and_then(as_f64).unwrap_or(match key {
-            "drag_scale" | "virtual_mass_scale" | "leading_edge_suction" => 1.0,
-            "normal_force_coefficient" => 1.17,
+            "drag_scale" | "virtual_mass_scale" => 1.0,
+            "leading_edge_suction" => QuasiSteady::default().leading_edge_suction,
+            "normal_force_coefficient" => QuasiSteady::default().normal_force_coefficient,
             "head_cross_flow_coefficient" => c
                 .get("body_cross_flow_coefficient")
                 .and_then(as_f64)
@@ -437,14 +434,11 @@ impl Setup {
         freq_hz: f64,
         head_deg: f64,
     ) -> Result<TurningMetrics, Error> {
-        let mut sim = self.simulation(self.gait(pattern, freq_hz, head_deg)?)?;
-        if let Some(w) = self.window_s {
-            sim = sim.metrics_window_s(w);
-        }
-        Ok(sim.run()?.metrics)
+        self.metrics_of(self.gait(pattern, freq_hz, head_deg)?)
     }
 
-    /// Simulates `gait` as [`Setup::metrics`] does and returns its metrics.
+    /// Simulates `gait` (planar, Munk moment on, Dormand-Prince, the setup's averaging window)
+    /// and returns its metrics.
     pub fn metrics_of(&self, gait: GaitParams) -> Result<TurningMetrics, Error> {
         let mut sim = self.simulation(gait)?;
         if let Some(w) = self.window_s {
@@ -472,8 +466,8 @@ impl Setup {
     /// Directional stability of straight swimming: the straight gait, started at its
     /// cruising surge with a yaw rate of `kick_rad_s`, over the setup's duration. A model
     /// that is directionally stable ends with a yaw rate near zero; one that is not
-    /// sustains a turn on its own (docs/MODEL.md, "Hull manoeuvring forces and directional stability"), and weak fin
-    /// asymmetries then all end in much the same turn.
+    /// sustains a turn on its own (docs/MODEL.md, "Hull manoeuvring forces and directional
+    /// stability"), and weak fin asymmetries then all end in much the same turn.
     pub fn straight_line_kick(&self, kick_rad_s: f64) -> Result<TurningMetrics, Error> {
         let sim = self
             .simulation(self.gait(Pattern::Straight, 1.0, 0.0)?)?

@@ -77,14 +77,13 @@ pub fn continuity(setup: &Setup) -> Result<Vec<ContinuityCheck>, Error> {
     let results: Vec<Result<f64, Error>> = jobs
         .par_iter()
         .map(|&(_, pattern, setting, v)| {
-            let mut gait = if setting == "posture_deg" {
-                setup.gait(pattern, 1.0, 30.0)?
+            let gait = if setting == "posture_deg" {
+                let mut g = setup.gait(pattern, 1.0, 30.0)?;
+                g.pectoral_posture_rad = v.to_radians();
+                g
             } else {
                 setup.gait(pattern, 1.0, v)?
             };
-            if setting == "posture_deg" {
-                gait.pectoral_posture_rad = v.to_radians();
-            }
             Ok(setup.metrics_of(gait)?.yaw_rate_rad_s)
         })
         .collect();

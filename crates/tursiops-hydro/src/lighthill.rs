@@ -63,12 +63,8 @@ impl ForceModel for Lighthill {
             if surface.role != SurfaceRole::Caudal {
                 continue;
             }
-            // Chord direction: span x normal points forward for the hydro files' convention
-            // (normal z, span y on the fluke); take the one that points forward in the body.
-            let mut t = k.span.cross(&k.normal);
-            if t.x < 0.0 {
-                t = -t;
-            }
+            // The chord towards the leading edge (the surface's `leading_edge_axis`).
+            let t = k.chord;
             let te = k.position_m - 0.5 * surface.chord_m * t;
             // The trailing edge moves with the fin: v_c + omega_fin x (te - centroid).
             let v_rel = k.velocity_m_s + k.angular_velocity_rad_s.cross(&(te - k.position_m));

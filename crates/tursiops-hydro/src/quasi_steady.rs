@@ -488,17 +488,7 @@ impl QuasiSteady {
                 // sin(alpha) = |cos<n,V>| = |a| / |U|.
                 let sin_a = (a.abs() * inv_u).min(1.0);
                 let w_norm = w2.sqrt();
-                let wagner = if surface.role == SurfaceRole::Pectoral {
-                    match self.wagner_time {
-                        WagnerTime::Semichords => {
-                            wagner_factor(c.semichords_per_m * u * k.stroke_time_s)
-                        }
-                        WagnerTime::Paper => wagner_factor(u * k.stroke_time_s),
-                        WagnerTime::Off => 1.0,
-                    }
-                } else {
-                    1.0
-                };
+                let wagner = self.wagner(surface, c, k, u);
                 let tau = std::f64::consts::TAU;
                 let q = c.half_rho_area * u2;
                 // Lift coefficient C_L (eqs. 5, 18, 20 as decided in docs/MODEL.md).
@@ -550,6 +540,26 @@ impl QuasiSteady {
         }
     }
 
+    /// The Wagner-type growth of a pectoral fin's lift (eq. 20) at inflow speed `u`,
+    /// with the time variable the model names; 1 on other fins.
+    #[inline(always)]
+    fn wagner(
+        &self,
+        surface: &Surface,
+        c: &ElementConstants,
+        k: &ElementKinematics,
+        u: f64,
+    ) -> f64 {
+        if surface.role != SurfaceRole::Pectoral {
+            return 1.0;
+        }
+        match self.wagner_time {
+            WagnerTime::Semichords => wagner_factor(c.semichords_per_m * u * k.stroke_time_s),
+            WagnerTime::Paper => wagner_factor(u * k.stroke_time_s),
+            WagnerTime::Off => 1.0,
+        }
+    }
+
     /// The [`LiftLaw::Plate`] force of a fin whose chordwise inflow is `inflow`
     /// (`u2 = |inflow|^2 > 0`), and the coefficient `a sin(alpha) cos(alpha)` of its
     /// circulatory normal force.
@@ -571,17 +581,7 @@ impl QuasiSteady {
     ) -> (Vec3, f64) {
         let un = k.normal.dot(&inflow);
         let ut = k.chord.dot(&inflow);
-        let wagner = if surface.role == SurfaceRole::Pectoral {
-            match self.wagner_time {
-                WagnerTime::Semichords => {
-                    wagner_factor(c.semichords_per_m * u2.sqrt() * k.stroke_time_s)
-                }
-                WagnerTime::Paper => wagner_factor(u2.sqrt() * k.stroke_time_s),
-                WagnerTime::Off => 1.0,
-            }
-        } else {
-            1.0
-        };
+        let wagner = self.wagner(surface, c, k, u2.sqrt());
         // Circulatory slope a (Helmbold) with the Wagner growth (eq. 20).
         let slope = std::f64::consts::TAU * c.helmbold * wagner;
         let normal = -c.half_rho_area

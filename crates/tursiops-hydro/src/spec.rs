@@ -160,7 +160,7 @@ pub struct QuasiSteadySpec {
 }
 
 fn broadside() -> f64 {
-    1.17
+    QuasiSteady::default().normal_force_coefficient
 }
 
 /// Keys of a `type = "hydrostatics"` component (none yet; the mass and volume come from
