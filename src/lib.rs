@@ -14,10 +14,7 @@
 //! # Ok::<(), tursiops::Error>(())
 //! ```
 
-pub mod calibrate;
-pub mod checks;
 mod error;
-pub mod reference;
 mod simulation;
 
 pub use error::Error;

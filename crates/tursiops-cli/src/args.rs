@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
+use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use tursiops_calibrate::Parameter;
 
 /// Simulate how bionic underwater robots swim and turn.
 #[derive(Debug, Parser)]
@@ -81,9 +83,9 @@ pub struct CalibrateArgs {
     /// Data: a reference file (`[[series]]`) and/or measurements (`[[point]]`).
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
-    /// Comma list of the parameters to fit (see `--list`).
-    #[arg(long, value_name = "NAME,...")]
-    pub free: String,
+    /// Comma list of the parameters to fit (at most 8), each named once.
+    #[arg(long, value_name = "NAME,...", value_delimiter = ',', required = true, value_parser = parameter_parser())]
+    pub free: Vec<Parameter>,
     /// The robot and the starting model.
     #[command(flatten)]
     pub setup: SetupArgs,
@@ -392,4 +394,10 @@ pub struct SimulateArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--free`'s values: the names of [`Parameter::ALL`], listed by `--help`.
+fn parameter_parser() -> impl TypedValueParser<Value = Parameter> {
+    clap::builder::PossibleValuesParser::new(Parameter::ALL.map(Parameter::name))
+        .try_map(|s| s.parse::<Parameter>())
 }

@@ -28,7 +28,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Forces(a) => crate::forces::forces(a),
         Command::Compare(a) => compare(*a),
         Command::Validate(a) => crate::validate::validate(a),
-        Command::Calibrate(a) => crate::validate::calibrate(a),
+        Command::Calibrate(a) => crate::calibrate::calibrate(a),
         Command::Stability(a) => stability(*a),
         Command::Bench(a) => bench(a),
     }

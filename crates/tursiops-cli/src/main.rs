@@ -2,6 +2,7 @@
 
 mod analyze;
 mod args;
+mod calibrate;
 mod case;
 mod commands;
 mod forces;
@@ -33,7 +34,14 @@ fn main() -> ExitCode {
                 .find(|l| !l.trim().is_empty())
                 .unwrap_or("invalid arguments");
             let line = line.trim_start_matches("error: ");
-            eprintln!("tursiops: error: {line}");
+            // A value outside a fixed vocabulary: the vocabulary, on the same line.
+            let valid = match e.get(clap::error::ContextKind::ValidValue) {
+                Some(clap::error::ContextValue::Strings(v)) if !v.is_empty() => {
+                    format!("; possible values: {}", v.join(", "))
+                }
+                _ => String::new(),
+            };
+            eprintln!("tursiops: error: {line}{valid}");
             return ExitCode::from(2);
         }
     };

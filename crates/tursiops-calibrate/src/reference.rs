@@ -10,10 +10,10 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::Error;
+use tursiops::Error;
 
 /// The paper's reported results, compiled in (a copy of `shared/reference/paper-turning.toml`).
-pub const PAPER_REFERENCE: &str = include_str!("../reference/paper-turning.toml");
+pub const PAPER_REFERENCE: &str = include_str!("../../../reference/paper-turning.toml");
 
 /// A reported `{min, max}` over a series.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]

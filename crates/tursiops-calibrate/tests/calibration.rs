@@ -1,4 +1,4 @@
-//! Calibration (issue #6): known parameters are recovered from data a simulation with
+//! Calibration: known parameters are recovered from data a simulation with
 //! those parameters produced, and a parameter the data cannot see is reported as such.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
@@ -6,14 +6,14 @@
 use std::path::Path;
 
 use tursiops::Robot;
-use tursiops::calibrate::{Method, Setup, calibrate};
 use tursiops::gait::Pattern;
 use tursiops::hydro::ModelSpec;
-use tursiops::reference::{Point, Reference};
+use tursiops_calibrate::{Method, Parameter, Setup, calibrate};
+use tursiops_calibrate::{Point, Reference};
 
 fn setup() -> Setup {
     let spec = ModelSpec::load(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/paper-quasi-steady.toml"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/paper-quasi-steady.toml"),
     )
     .unwrap();
     let mut s = Setup::new(Robot::dolphin().unwrap(), &spec);
@@ -56,24 +56,24 @@ fn nelder_mead_recovers_known_parameters() {
 
 fn recovers_known_parameters(method: Method, norm: f64, iterations: usize) {
     let names = [
-        "moment_damping_yaw".to_string(),
-        "head_cross_flow_coefficient".to_string(),
+        Parameter::MomentDampingYaw,
+        Parameter::HeadCrossFlowCoefficient,
     ];
     let mut truth = setup();
-    let want: Vec<f64> = names.iter().map(|n| truth.get(n).unwrap()).collect();
+    let want: Vec<f64> = names.iter().map(|n| truth.get(*n).unwrap()).collect();
     let want: Vec<f64> = want
         .iter()
         .map(|v| if *v > 1e-6 { *v } else { 0.4 })
         .collect();
     for (n, v) in names.iter().zip(&want) {
-        truth.set(n, *v).unwrap();
+        truth.set(*n, *v).unwrap();
     }
     let data = synthetic(&truth);
     let mut start = truth.clone();
     start.method = method;
     start.norm_exponent = norm;
     for (n, v) in names.iter().zip(&want) {
-        start.set(n, v * 1.3).unwrap();
+        start.set(*n, v * 1.3).unwrap();
     }
     let cal = calibrate(&mut start, &data, &names, iterations, &mut |_, _, _| {}).unwrap();
     for (k, n) in names.iter().enumerate() {
@@ -96,8 +96,8 @@ fn a_parameter_the_data_cannot_see_is_reported() {
     let data = synthetic(&truth);
     let mut start = truth.clone();
     let names = [
-        "pectoral_phase_deg".to_string(),
-        "head_cross_flow_coefficient".to_string(),
+        Parameter::PectoralPhase,
+        Parameter::HeadCrossFlowCoefficient,
     ];
     let cal = calibrate(&mut start, &data, &names, 3, &mut |_, _, _| {}).unwrap();
     assert!(
@@ -112,8 +112,8 @@ fn a_parameter_the_data_cannot_see_is_reported() {
 
 #[test]
 fn trend_violations_are_zero_when_the_trend_holds_and_measure_a_reversal() {
-    use tursiops::calibrate::SeriesCheck;
     use tursiops::metrics::TurningMetrics;
+    use tursiops_calibrate::SeriesCheck;
     let m = |yaw: f64, radius: f64| TurningMetrics {
         yaw_rate_rad_s: yaw,
         radius_m: radius,
@@ -189,7 +189,7 @@ fn straight_line_kick_measures_the_self_sustained_turn() {
     // Heavy yaw damping (the parameter's upper bound, a thousand times the default's)
     // shrinks the self-sustained turn: quadratic damping against a linear instability
     // cannot remove it.
-    s.set("moment_damping_yaw", 50.0).unwrap();
+    s.set(Parameter::MomentDampingYaw, 50.0).unwrap();
     let damped = s.straight_line_kick(0.05).unwrap();
     assert!(
         default.yaw_rate_rad_s > 0.05,
@@ -212,7 +212,7 @@ fn straight_line_kick_measures_the_self_sustained_turn() {
 #[test]
 fn the_default_model_keeps_the_papers_trends() {
     let setup = Setup::new(Robot::dolphin().unwrap(), &ModelSpec::paper().unwrap());
-    let checks = tursiops::calibrate::validate(&setup, &Reference::paper().unwrap()).unwrap();
+    let checks = tursiops_calibrate::validate(&setup, &Reference::paper().unwrap()).unwrap();
     assert_eq!(checks.len(), 3);
     for c in &checks {
         assert!(c.trend_holds, "series {}: trend broken", c.name);
@@ -236,7 +236,7 @@ fn the_default_models_turns_are_continuous_in_posture_and_head_offset() {
     let mut setup = Setup::new(Robot::dolphin().unwrap(), &ModelSpec::paper().unwrap());
     setup.duration_s = 200.0;
     setup.window_s = Some(80.0);
-    for c in tursiops::checks::continuity(&setup).unwrap() {
+    for c in tursiops_calibrate::checks::continuity(&setup).unwrap() {
         assert!(
             c.holds,
             "{} over {} {:?}: {:?} (worst step {:.3})",

@@ -2,11 +2,11 @@
 //! settings (no knife-edges) and the paper's qualitative statements about Pattern IV.
 
 use rayon::prelude::*;
-use tursiops_gait::Pattern;
+use tursiops::Error;
+use tursiops::gait::Pattern;
+use tursiops::metrics::TurningMetrics;
 
-use crate::calibrate::Setup;
-use crate::error::Error;
-use crate::metrics::TurningMetrics;
+use crate::setup::Setup;
 
 /// Yaw rates over a fine sweep of one setting; the turn is continuous when neighbouring
 /// yaw rates differ by less than 10% of their mean and never change sign.

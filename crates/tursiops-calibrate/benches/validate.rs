@@ -1,12 +1,11 @@
-//! The full `validate` run over the paper's reference series (issue #7).
+//! The full `validate` run over the paper's reference series.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tursiops::Robot;
-use tursiops::calibrate::{Setup, validate};
 use tursiops::hydro::ModelSpec;
-use tursiops::reference::Reference;
+use tursiops_calibrate::{Reference, Setup, validate};
 
 fn bench(c: &mut Criterion) {
     let setup = Setup::new(

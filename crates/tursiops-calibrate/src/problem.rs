@@ -1,0 +1,91 @@
+//! The calibration problem in the minimisers' scaled coordinates: a parameter vector `x`
+//! whose entry `k` is parameter `k`'s value over its scale (its start value, or a tenth of
+//! its search range when that is zero), projected onto the search bounds.
+
+use faer::Mat;
+use tursiops::Error;
+
+use crate::objective::stacked;
+use crate::parameter::Parameter;
+use crate::reference::Reference;
+use crate::setup::Setup;
+
+/// The setup being fitted, the data and the free parameters.
+pub(crate) struct Problem<'a> {
+    pub setup: &'a mut Setup,
+    pub reference: &'a Reference,
+    pub params: &'a [Parameter],
+    pub scale: Vec<f64>,
+}
+
+/// Where a minimiser stands: the point, its stacked objective and cost, the iterations
+/// taken.
+pub(crate) struct Iterate {
+    pub x: Vec<f64>,
+    pub r: Vec<f64>,
+    pub cost: f64,
+    pub iterations: usize,
+}
+
+impl Problem<'_> {
+    /// Writes the point `x` (projected onto the bounds) into the setup's model.
+    pub fn apply(&mut self, x: &[f64]) -> Result<(), Error> {
+        for (p, (xi, s)) in self.params.iter().zip(x.iter().zip(&self.scale)) {
+            let [lower, upper] = p.bounds();
+            self.setup.set(*p, (xi * s).clamp(lower, upper))?;
+        }
+        Ok(())
+    }
+
+    /// Projects `x` onto the bounds.
+    pub fn clamp(&self, x: &mut [f64]) {
+        for ((xi, s), p) in x.iter_mut().zip(&self.scale).zip(self.params) {
+            let [lower, upper] = p.bounds();
+            *xi = (*xi * s).clamp(lower, upper) / s;
+        }
+    }
+
+    /// The stacked objective at the setup's current point, and how many of its entries are
+    /// the reported numbers.
+    pub fn stacked(&self) -> Result<(Vec<f64>, usize), Error> {
+        stacked(self.setup, self.reference)
+    }
+
+    /// The forward-difference Jacobian of the stacked objective at `x`, whose objective is
+    /// `r`: backward at an upper bound or where the forward point is infeasible (a joint
+    /// limit, a diverging run). Leaves the setup at `x`.
+    pub fn jacobian(&mut self, x: &[f64], r: &[f64]) -> Result<Mat<f64>, Error> {
+        let (nr, np) = (r.len(), self.params.len());
+        let mut j = Mat::<f64>::zeros(nr, np);
+        for k in 0..np {
+            let mut xp = x.to_vec();
+            let h = 1e-3 * x[k].abs().max(1e-2);
+            let mut sign = if (xp[k] + h) * self.scale[k] <= self.params[k].bounds()[1] {
+                1.0
+            } else {
+                -1.0
+            };
+            xp[k] += sign * h;
+            self.apply(&xp)?;
+            let rp = match self.stacked() {
+                Ok((rp, _)) => rp,
+                Err(_) => {
+                    sign = -sign;
+                    xp[k] = x[k] + sign * h;
+                    self.apply(&xp)?;
+                    self.stacked()?.0
+                }
+            };
+            for i in 0..nr {
+                j[(i, k)] = (rp[i] - r[i]) / (sign * h);
+            }
+        }
+        self.apply(x)?;
+        Ok(j)
+    }
+}
+
+/// The cost both minimisers reduce: the sum of squares of the stacked objective.
+pub(crate) fn sum_of_squares(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum()
+}

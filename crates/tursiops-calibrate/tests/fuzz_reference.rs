@@ -1,0 +1,29 @@
+//! Fuzzing of the reference loader with proptest: arbitrary text and random mutations of
+//! the paper's reference file must load or fail with an error, never panic.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+use std::path::Path;
+
+use proptest::prelude::*;
+use tursiops_calibrate::{PAPER_REFERENCE, Reference};
+
+#[path = "../../../tests/support/mutation.rs"]
+mod mutation;
+use mutation::{apply, mutation};
+
+proptest! {
+    #[test]
+    fn reference_loader_never_panics(m in prop::collection::vec(mutation(), 1..4)) {
+        if let Ok(r) = Reference::from_toml(&apply(PAPER_REFERENCE, &m), Path::new("r.toml")) {
+            for s in &r.series {
+                let _ = s.cases();
+            }
+        }
+    }
+
+    #[test]
+    fn reference_loader_never_panics_on_arbitrary_text(s in "\\PC{0,400}") {
+        let _ = Reference::from_toml(&s, Path::new("r.toml"));
+    }
+}
