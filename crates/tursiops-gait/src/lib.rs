@@ -15,11 +15,17 @@
 //! ```
 
 mod error;
+mod gait;
+mod params;
 mod pattern;
 mod sinusoid;
 mod spec;
+mod waveform;
 
 pub use error::GaitError;
-pub use pattern::{Direction, GaitParams, JointNames, Pattern, PatternGait, common_period_s};
+pub use gait::PatternGait;
+pub use params::{GaitParams, JointNames};
+pub use pattern::{Direction, Pattern};
 pub use sinusoid::{SinusoidalGait, SinusoidalGaitBuilder};
 pub use spec::GaitSpec;
+pub use waveform::common_period_s;

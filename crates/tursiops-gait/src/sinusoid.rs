@@ -4,7 +4,7 @@
 use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
 
 use crate::error::GaitError;
-use crate::pattern::{check_limits, common_period_s, oscillation, ramp};
+use crate::waveform::{check_limits, common_period_s, oscillation, ramp};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Oscillator {

@@ -19,7 +19,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::error::GaitError;
-use crate::pattern::{GaitParams, JointNames};
+use crate::params::{GaitParams, JointNames};
 
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]

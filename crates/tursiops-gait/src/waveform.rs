@@ -1,0 +1,218 @@
+//! Waveforms of the patterns: the ramp-in, oscillations, held offsets, and the common
+//! period of several frequencies.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use tursiops_robot::{Joint, JointMotion};
+
+use crate::error::GaitError;
+
+/// The smallest period over which oscillations of all `frequencies_hz` repeat, s: the
+/// reciprocal of their greatest common divisor at 1 mHz resolution, or the longest single
+/// period where that would exceed ten of them.
+#[must_use]
+pub fn common_period_s(frequencies_hz: &[f64]) -> f64 {
+    fn gcd(a: u64, b: u64) -> u64 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    let active: Vec<f64> = frequencies_hz
+        .iter()
+        .copied()
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .collect();
+    let Some(longest) = active.iter().map(|f| 1.0 / f).reduce(f64::max) else {
+        return 1.0;
+    };
+    let exact = active
+        .iter()
+        .all(|f| ((f * 1000.0).round() - f * 1000.0).abs() < 1e-9);
+    if exact {
+        let g = active
+            .iter()
+            .map(|f| (f * 1000.0).round() as u64)
+            .fold(0, gcd);
+        if g > 0 {
+            let p = 1000.0 / g as f64;
+            if p <= 10.0 * longest {
+                return p;
+            }
+        }
+    }
+    longest
+}
+
+/// Errors with [`GaitError::BeyondLimit`] when any of `values` (rad) lies outside the
+/// joint's limits; `what` says what was commanded.
+pub(crate) fn check_limits(
+    joint: &Joint,
+    what: &str,
+    values: impl IntoIterator<Item = f64>,
+) -> Result<(), GaitError> {
+    if let Some((lo, hi)) = joint.limits_rad() {
+        for v in values {
+            if !joint.within_limits(v) {
+                return Err(GaitError::BeyondLimit {
+                    joint: joint.name.clone(),
+                    what: what.into(),
+                    value_deg: v.to_degrees(),
+                    lower_deg: lo.to_degrees(),
+                    upper_deg: hi.to_degrees(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Quintic smootherstep ramp and its time derivative: 0 at `t <= 0`, 1 at `t >= T`,
+/// with zero first and second derivatives at both ends.
+#[inline]
+pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64) {
+    if duration <= 0.0 || t >= duration {
+        return (1.0, 0.0);
+    }
+    if t <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let x = t / duration;
+    let s = x * x * x * (x * (6.0 * x - 15.0) + 10.0);
+    let ds = 30.0 * x * x * (1.0 - x) * (1.0 - x) / duration;
+    (s, ds)
+}
+
+/// `y.floor()` without the libm call it is on the baseline x86-64 target (no SSE4.1
+/// `roundsd`): the nearest integer ([`tursiops_robot::round_small`]), less one where that
+/// rounded up. Exact for |y| < 2^51; beyond, `f64::floor`.
+#[inline]
+fn floor(y: f64) -> f64 {
+    if y.abs() >= 2_251_799_813_685_248.0 || y.is_nan() {
+        return y.floor();
+    }
+    let r = tursiops_robot::round_small(y);
+    if r > y { r - 1.0 } else { r }
+}
+
+/// Time since the last reversal of `sin(phase)`'s rate (its extrema at pi/2 + k pi).
+#[inline]
+pub(crate) fn stroke_time(phase: f64, omega: f64) -> f64 {
+    // (phase - pi/2) mod pi by floor: `rem_euclid` goes through a bit-serial software
+    // fmod, a third of a gait sample; this differs from it by rounding only.
+    let x = phase - FRAC_PI_2;
+    let mut r = x - PI * floor(x * (1.0 / PI));
+    if r < 0.0 {
+        r += PI;
+    } else if r >= PI {
+        r -= PI;
+    }
+    r / omega
+}
+
+/// The motion of a joint following `s(t) (A sin(2 pi f t + phi_0) + b)` with the ramp
+/// `(s, ds/dt)`.
+#[inline]
+pub(crate) fn oscillation(
+    t: f64,
+    s: f64,
+    ds: f64,
+    amplitude: f64,
+    bias: f64,
+    freq: f64,
+    phase0: f64,
+) -> JointMotion {
+    if amplitude == 0.0 {
+        // A held joint (an outer fin at amplitude ratio 0, say): no sine to evaluate.
+        return held(s, ds, bias);
+    }
+    let (omega, phase) = phase_at(t, freq, phase0);
+    swinging(
+        s,
+        ds,
+        amplitude,
+        bias,
+        omega,
+        phase,
+        tursiops_robot::sin_cos(phase),
+    )
+}
+
+/// The angular frequency `2 pi f` and the phase `2 pi f t + phi_0` at time `t`.
+#[inline]
+pub(crate) fn phase_at(t: f64, freq: f64, phase0: f64) -> (f64, f64) {
+    let omega = TAU * freq;
+    (omega, omega * t + phase0)
+}
+
+/// A joint held at `s(t) b`.
+#[inline]
+pub(crate) fn held(s: f64, ds: f64, bias: f64) -> JointMotion {
+    JointMotion {
+        angle_rad: s * bias,
+        rate_rad_s: ds * bias,
+        stroke_time_s: f64::INFINITY,
+    }
+}
+
+/// [`oscillation`] at angular frequency `omega` and `phase` (`omega t + phi_0`), given
+/// the phase's sine and cosine.
+#[inline]
+pub(crate) fn swinging(
+    s: f64,
+    ds: f64,
+    amplitude: f64,
+    bias: f64,
+    omega: f64,
+    phase: f64,
+    (sin, cos): (f64, f64),
+) -> JointMotion {
+    JointMotion {
+        angle_rad: s * (amplitude * sin + bias),
+        rate_rad_s: ds * (amplitude * sin + bias) + s * amplitude * omega * cos,
+        stroke_time_s: stroke_time(phase, omega),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The two-addition floor is `f64::floor` on integers, half-integers, their
+    /// neighbours, both signs and the fallback range.
+    #[test]
+    fn floor_matches_the_standard_library() {
+        for k in -3000..=3000 {
+            let base = k as f64 * 0.5;
+            for y in [
+                base,
+                base + 1e-12,
+                base - 1e-12,
+                f64::from_bits(base.to_bits() + 1),
+                base + 0.25,
+            ] {
+                assert_eq!(floor(y), y.floor(), "{y}");
+            }
+        }
+        for y in [0.0, -0.0, 4.5e15, -4.5e15, 1e300, -1e300, f64::INFINITY] {
+            assert_eq!(floor(y), y.floor(), "{y}");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
+
+    /// The floor-based stroke clock agrees with the Euclidean remainder it replaced, for
+    /// phases over long runs and of either sign, and stays in `[0, pi / omega)`.
+    #[test]
+    fn stroke_time_matches_the_euclidean_remainder() {
+        let omega = TAU * 1.3;
+        let mut phase = -50.0;
+        while phase < 5000.0 {
+            let got = stroke_time(phase, omega);
+            let want = (phase - FRAC_PI_2).rem_euclid(PI) / omega;
+            assert!((0.0..PI / omega).contains(&got), "{phase}: {got}");
+            // Away from the wrap-around the two agree to rounding.
+            let wrap = want.min(PI / omega - want);
+            if wrap > 1e-9 {
+                assert!((got - want).abs() < 1e-12, "{phase}: {got} vs {want}");
+            }
+            phase += 0.377;
+        }
+    }
+}
