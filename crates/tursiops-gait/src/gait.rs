@@ -246,7 +246,7 @@ impl JointTrajectory for PatternGait {
                 } => {
                     let (omega, phase) = phase_at(t, frequency_hz, phase_rad);
                     if !shares_phase {
-                        sin_cos = tursiops_robot::sin_cos(phase);
+                        sin_cos = tursiops_fastmath::sin_cos(phase);
                     }
                     swinging(s, ds, amplitude, bias, omega, phase, sin_cos)
                 }

@@ -3,6 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+use tursiops_fastmath::floor;
 use tursiops_robot::{Joint, JointMotion};
 
 use crate::error::GaitError;
@@ -80,18 +81,6 @@ pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64) {
     (s, ds)
 }
 
-/// `y.floor()` without the libm call it is on the baseline x86-64 target (no SSE4.1
-/// `roundsd`): the nearest integer ([`tursiops_robot::round_small`]), less one where that
-/// rounded up. Exact for |y| < 2^51; beyond, `f64::floor`.
-#[inline]
-fn floor(y: f64) -> f64 {
-    if y.abs() >= 2_251_799_813_685_248.0 || y.is_nan() {
-        return y.floor();
-    }
-    let r = tursiops_robot::round_small(y);
-    if r > y { r - 1.0 } else { r }
-}
-
 /// Time since the last reversal of `sin(phase)`'s rate (its extrema at pi/2 + k pi).
 #[inline]
 pub(crate) fn stroke_time(phase: f64, omega: f64) -> f64 {
@@ -131,7 +120,7 @@ pub(crate) fn oscillation(
         bias,
         omega,
         phase,
-        tursiops_robot::sin_cos(phase),
+        tursiops_fastmath::sin_cos(phase),
     )
 }
 
@@ -174,28 +163,6 @@ pub(crate) fn swinging(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The two-addition floor is `f64::floor` on integers, half-integers, their
-    /// neighbours, both signs and the fallback range.
-    #[test]
-    fn floor_matches_the_standard_library() {
-        for k in -3000..=3000 {
-            let base = k as f64 * 0.5;
-            for y in [
-                base,
-                base + 1e-12,
-                base - 1e-12,
-                f64::from_bits(base.to_bits() + 1),
-                base + 0.25,
-            ] {
-                assert_eq!(floor(y), y.floor(), "{y}");
-            }
-        }
-        for y in [0.0, -0.0, 4.5e15, -4.5e15, 1e300, -1e300, f64::INFINITY] {
-            assert_eq!(floor(y), y.floor(), "{y}");
-        }
-        assert!(floor(f64::NAN).is_nan());
-    }
 
     /// The floor-based stroke clock agrees with the Euclidean remainder it replaced, for
     /// phases over long runs and of either sign, and stays in `[0, pi / omega)`.

@@ -36,7 +36,7 @@ pub use model::{BodyState, Composite, ForceInput, ForceModel, Part, Wrench};
 pub use munk::MunkRelief;
 pub use quasi_steady::{
     HeadVelocity, LiftInflow, LiftLaw, PreparedConstants, PressureLaw, QuasiSteady, WagnerTime,
-    drag_coefficient, exp_non_positive, pow_three_fifths, wagner_factor,
+    drag_coefficient, wagner_factor,
 };
 pub use resistive::Resistive;
 pub use spec::{ComponentSpec, ModelSpec};

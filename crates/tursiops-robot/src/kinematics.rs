@@ -199,7 +199,7 @@ fn rotated(frame: &Matrix3<f64>, plan: AxisPlan, axis: &Vec3, angle: f64) -> Mat
     let Some((i, j, sign)) = plan else {
         return frame * rotation(axis, angle);
     };
-    let (s, c) = crate::sin_cos(angle);
+    let (s, c) = tursiops_fastmath::sin_cos(angle);
     let s = s * sign;
     let (ci, cj) = (frame.column(i), frame.column(j));
     // The third column is the frame's own.
@@ -224,7 +224,7 @@ fn same_motion(last: Option<&JointMotion>, m: &JointMotion) -> bool {
 /// Rodrigues' rotation matrix about the unit `axis` by `angle`.
 #[inline]
 fn rotation(axis: &Vec3, angle: f64) -> Matrix3<f64> {
-    let (s, c) = crate::sin_cos(angle);
+    let (s, c) = tursiops_fastmath::sin_cos(angle);
     let t = 1.0 - c;
     let (x, y, z) = (axis.x, axis.y, axis.z);
     Matrix3::new(

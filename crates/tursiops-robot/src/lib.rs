@@ -18,7 +18,6 @@ mod geometry;
 mod kinematics;
 mod robot;
 mod spec;
-mod trig;
 
 pub use error::RobotError;
 pub use geometry::{CollisionShape, GeometrySummary};
@@ -27,7 +26,6 @@ pub use robot::{
     AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, RigidBody, Robot,
     Side, Surface, SurfaceRole,
 };
-pub use trig::{round_small, sin_cos};
 
 /// Three-vector of `f64` (nalgebra), the type of every position, velocity and force here.
 pub type Vec3 = nalgebra::Vector3<f64>;

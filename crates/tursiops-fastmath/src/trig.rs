@@ -1,5 +1,5 @@
-//! `sin` and `cos` together, inline, for the step loop's joint angles and gait phases, and
-//! the rounding their reduction (and the exponential's) uses.
+//! `sin` and `cos` together, inline, for the step loop's joint angles and gait phases;
+//! the rounding their reduction (and the exponential's) uses, and the floor built on it.
 
 /// pi/2 in three parts for Cody and Waite's argument reduction: the first two have 33
 /// significant bits, so `k * PIO2_1` and `k * PIO2_2` are exact for `|k| < 2^20`.
@@ -15,7 +15,7 @@ const REDUCTION_LIMIT: f64 = 1.0e5;
 /// is not rounded.
 ///
 /// ```
-/// use tursiops_robot::round_small;
+/// use tursiops_fastmath::round_small;
 /// assert_eq!(round_small(2.4), 2.0);
 /// assert_eq!(round_small(-2.6), -3.0);
 /// assert_eq!(round_small(2.5), 2.0); // ties to even
@@ -34,7 +34,7 @@ pub fn round_small(x: f64) -> f64 {
 /// signs. Arguments beyond 1e5, infinities and NaN go to `f64::sin_cos`.
 ///
 /// ```
-/// let (s, c) = tursiops_robot::sin_cos(2.5);
+/// let (s, c) = tursiops_fastmath::sin_cos(2.5);
 /// assert!((s - 2.5f64.sin()).abs() < 1e-15 && (c - 2.5f64.cos()).abs() < 1e-15);
 /// ```
 #[inline]
@@ -83,6 +83,19 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `y.floor()` without the libm call it is on the baseline x86-64 target (no SSE4.1
+/// `roundsd`): the nearest integer ([`round_small`]), less one where that
+/// rounded up. Exact for |y| < 2^51; beyond, `f64::floor`.
+#[inline]
+#[must_use]
+pub fn floor(y: f64) -> f64 {
+    if y.abs() >= 2_251_799_813_685_248.0 || y.is_nan() {
+        return y.floor();
+    }
+    let r = round_small(y);
+    if r > y { r - 1.0 } else { r }
 }
 
 #[cfg(test)]
@@ -141,5 +154,27 @@ mod tests {
             let (sn, cn) = sin_cos(-x);
             assert_eq!((s, c), (-sn, cn));
         }
+    }
+
+    /// The two-addition floor is `f64::floor` on integers, half-integers, their
+    /// neighbours, both signs and the fallback range.
+    #[test]
+    fn floor_matches_the_standard_library() {
+        for k in -3000..=3000 {
+            let base = k as f64 * 0.5;
+            for y in [
+                base,
+                base + 1e-12,
+                base - 1e-12,
+                f64::from_bits(base.to_bits() + 1),
+                base + 0.25,
+            ] {
+                assert_eq!(floor(y), y.floor(), "{y}");
+            }
+        }
+        for y in [0.0, -0.0, 4.5e15, -4.5e15, 1e300, -1e300, f64::INFINITY] {
+            assert_eq!(floor(y), y.floor(), "{y}");
+        }
+        assert!(floor(f64::NAN).is_nan());
     }
 }
