@@ -1,4 +1,4 @@
-//! One force-model evaluation per theory at a typical swimming state (issue #7).
+//! One force-model evaluation per theory at a typical swimming state.
 
 use std::hint::black_box;
 use std::path::Path;

@@ -1,4 +1,4 @@
-//! Integrator properties (issue #4): conservation by the force-free Kirchhoff body,
+//! Integrator properties: conservation by the force-free Kirchhoff body,
 //! convergence order, and invariance under a change of initial heading.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design

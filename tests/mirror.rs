@@ -1,4 +1,4 @@
-//! Mirror symmetry of turns and straight swimming (issue #5), over random gait parameters.
+//! Mirror symmetry of turns and straight swimming, over random gait parameters.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 

@@ -1,4 +1,4 @@
-//! The step loop allocates nothing (issue #7): a counting global allocator around the
+//! The step loop allocates nothing: a counting global allocator around the
 //! native integrators stepping the full dolphin (paper model, Pattern IV gait).
 
 #![allow(unsafe_code)] // a global allocator needs it; this test binary only

@@ -160,19 +160,21 @@ fn trend_violations_are_zero_when_the_trend_holds_and_measure_a_reversal() {
 
 /// The library's `GaitParams::default()` is the embedded default model's calibrated
 /// `[gait_defaults]`, so that a program using the library gets the gait the model was
-/// fitted with, as the CLI does.
+/// fitted with, as the calibration's setup does.
 #[test]
 fn gait_defaults_of_the_library_match_the_default_model() {
-    let spec = tursiops::hydro::ModelSpec::paper().unwrap();
-    let table = spec
-        .gait_defaults
-        .clone()
-        .expect("the default model has [gait_defaults]");
-    let text = toml::to_string(&table).unwrap();
-    let from_model = tursiops::gait::GaitSpec::from_toml(&text, Path::new("model"))
-        .unwrap()
-        .params;
-    assert_eq!(from_model, tursiops::GaitParams::default());
+    let setup = Setup::new(Robot::dolphin().unwrap(), &ModelSpec::paper().unwrap());
+    let gait = setup.gait(Pattern::Straight, 1.0, 0.0).unwrap();
+    assert_eq!(gait, tursiops::GaitParams::default());
+    for p in [
+        Parameter::CaudalAmplitude,
+        Parameter::FlapAmplitude,
+        Parameter::SwingAmplitude,
+    ] {
+        let from_file = setup.get(p).unwrap();
+        let from_library = p.gait_value(&tursiops::GaitParams::default()).unwrap();
+        assert!((from_file - from_library).abs() < 1e-12, "{p}");
+    }
 }
 
 /// The straight-line kick measures the turn a model holds on its own (docs/MODEL.md,

@@ -1,4 +1,4 @@
-//! Every case of `tests/bad-inputs/` exits 2 with its one-line message (issue #8).
+//! Every case of `tests/bad-inputs/` exits 2 with its one-line message.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 

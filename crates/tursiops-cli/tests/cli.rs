@@ -1,4 +1,4 @@
-//! The command-line contract of issue #2: run the real binary.
+//! The command-line contract, run against the real binary.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 

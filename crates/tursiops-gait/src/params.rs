@@ -1,28 +1,34 @@
 //! The parameters of a pattern gait and the joints it drives.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::Path;
+use std::sync::OnceLock;
 
+use crate::error::GaitError;
 use crate::pattern::{Direction, Pattern};
+use crate::spec::GaitSpec;
 
 /// Parameters of a [`PatternGait`]. Angles in rad, frequencies in Hz, times in s.
 ///
-/// Defaults marked *calibrated* are not given by the paper (see `docs/MODEL.md`).
+/// The defaults are the gait the default force model was calibrated with (its
+/// `[gait_defaults]`; the paper does not give the amplitudes, see `docs/CALIBRATION.md`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GaitParams {
     /// Which pattern.
     pub pattern: Pattern,
     /// Turn direction of the fin asymmetry; `Right` mirrors the whole gait.
     pub direction: Direction,
-    /// Caudal beat frequency, Hz. Default 1.0 (calibrated).
+    /// Caudal beat frequency, Hz. Default: the default model's, 1.0 (assumed).
     pub caudal_frequency_hz: f64,
-    /// Caudal beat amplitude, rad. Default 10.609 deg (calibrated: the default model's
-    /// `[gait_defaults]`, `models/paper-quasi-steady.toml`, as every calibrated default here).
+    /// Caudal beat amplitude, rad. Default: the default model's (calibrated).
     pub caudal_amplitude_rad: f64,
     /// Pectoral fin frequency, Hz (the paper's swept parameter). Default 1.0.
     pub pectoral_frequency_hz: f64,
-    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default 19.313 deg (calibrated).
+    /// Flap amplitude of the inner fin (Patterns I, IV), rad. Default: the default model's
+    /// (calibrated).
     pub flap_amplitude_rad: f64,
-    /// Swing amplitude of the inner fin (Pattern II), rad. Default 15.996 deg (calibrated).
+    /// Swing amplitude of the inner fin (Pattern II), rad. Default: the default model's
+    /// (calibrated).
     pub swing_amplitude_rad: f64,
     /// Outer-fin amplitude as a fraction of the inner fin's. 0 moves the inner fin alone
     /// (the paper's "swing of the unilateral pectoral fin"); 1 is symmetric, which gives
@@ -48,24 +54,55 @@ pub struct GaitParams {
     pub ramp_s: f64,
 }
 
+/// The default force model, whose `[gait_defaults]` hold the gait it was calibrated with
+/// (the amplitudes the paper does not give): [`GaitParams::default`] reads them from here.
+const DEFAULT_MODEL: &str = include_str!("../../../models/paper-quasi-steady.toml");
+
+impl GaitParams {
+    /// The values of the keys the default model's `[gait_defaults]` leaves out (and of all
+    /// of them should the embedded file not parse, which a test rules out): straight
+    /// swimming to the left at 1 Hz, no offsets, a 2 s ramp, fins upright and in
+    /// antiphase, no beat.
+    const BASE: GaitParams = GaitParams {
+        pattern: Pattern::Straight,
+        direction: Direction::Left,
+        caudal_frequency_hz: 1.0,
+        caudal_amplitude_rad: 0.0,
+        pectoral_frequency_hz: 1.0,
+        flap_amplitude_rad: 0.0,
+        swing_amplitude_rad: 0.0,
+        outer_amplitude_ratio: 0.0,
+        pectoral_phase_rad: PI,
+        caudal_bias_rad: 0.0,
+        swing_bias_rad: 0.0,
+        pectoral_posture_rad: FRAC_PI_2,
+        head_offset_rad: 0.0,
+        ramp_s: 2.0,
+    };
+}
+
+/// The default model's `[gait_defaults]` over [`GaitParams::BASE`].
+fn model_defaults() -> Result<GaitParams, GaitError> {
+    let path = Path::new("models/paper-quasi-steady.toml");
+    let bad = |message: String| GaitError::File {
+        path: path.display().to_string(),
+        message,
+    };
+    let table: toml::Table =
+        toml::from_str(DEFAULT_MODEL).map_err(|e| bad(e.to_string().replace('\n', " ")))?;
+    let gait = table
+        .get("gait_defaults")
+        .cloned()
+        .ok_or_else(|| bad("no [gait_defaults]".into()))?;
+    Ok(GaitSpec::from_value(gait, path, GaitParams::BASE)?.params)
+}
+
 impl Default for GaitParams {
+    /// The gait the default force model was calibrated with: its `[gait_defaults]`
+    /// (`models/paper-quasi-steady.toml`), straight swimming, parsed once.
     fn default() -> Self {
-        GaitParams {
-            pattern: Pattern::Straight,
-            direction: Direction::Left,
-            caudal_frequency_hz: 1.0,
-            caudal_amplitude_rad: 8.110418687805756f64.to_radians(),
-            pectoral_frequency_hz: 1.0,
-            flap_amplitude_rad: 60.0f64.to_radians(),
-            swing_amplitude_rad: 33.76031611608968f64.to_radians(),
-            outer_amplitude_ratio: 0.0,
-            pectoral_phase_rad: PI,
-            caudal_bias_rad: 0.0,
-            swing_bias_rad: 0.0,
-            pectoral_posture_rad: std::f64::consts::FRAC_PI_2,
-            head_offset_rad: 0.0,
-            ramp_s: 2.0,
-        }
+        static DEFAULT: OnceLock<GaitParams> = OnceLock::new();
+        *DEFAULT.get_or_init(|| model_defaults().unwrap_or(GaitParams::BASE))
     }
 }
 
@@ -91,5 +128,25 @@ impl Default for JointNames {
             swing: ["pectoral_left_swing".into(), "pectoral_right_swing".into()],
             flap: ["pectoral_left_flap".into(), "pectoral_right_flap".into()],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The embedded default model parses, and its `[gait_defaults]` set what they say.
+    #[test]
+    fn defaults_come_from_the_default_model() {
+        let d = model_defaults().expect("the default model's [gait_defaults] parse");
+        assert_eq!(d, GaitParams::default());
+        assert_ne!(d, GaitParams::BASE, "the model sets the amplitudes");
+        let table: toml::Table = toml::from_str(DEFAULT_MODEL).expect("model parses");
+        let g = table["gait_defaults"].as_table().expect("a table");
+        let deg = |k: &str| g[k].as_float().expect("a number").to_radians();
+        assert_eq!(d.caudal_amplitude_rad, deg("caudal_amplitude_deg"));
+        assert_eq!(d.flap_amplitude_rad, deg("flap_amplitude_deg"));
+        assert_eq!(d.swing_amplitude_rad, deg("swing_amplitude_deg"));
+        assert_eq!(d.pectoral_posture_rad, deg("pectoral_posture_deg"));
     }
 }

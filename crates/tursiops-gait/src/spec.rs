@@ -76,6 +76,25 @@ impl GaitSpec {
             path: path.display().to_string(),
             message: e.to_string().replace('\n', " ").trim().to_string(),
         })?;
+        GaitSpec::from_file(file, base)
+    }
+
+    /// A gait table already parsed (a model file's `[gait_defaults]`) over `base`.
+    pub(crate) fn from_value(
+        value: toml::Value,
+        path: &Path,
+        base: GaitParams,
+    ) -> Result<GaitSpec, GaitError> {
+        let file: GaitFile = value
+            .try_into()
+            .map_err(|e: toml::de::Error| GaitError::File {
+                path: path.display().to_string(),
+                message: e.to_string().replace('\n', " ").trim().to_string(),
+            })?;
+        GaitSpec::from_file(file, base)
+    }
+
+    fn from_file(file: GaitFile, base: GaitParams) -> Result<GaitSpec, GaitError> {
         let mut p = base;
         if let Some(s) = &file.pattern {
             p.pattern = s.parse()?;

@@ -1,4 +1,4 @@
-//! Every force model (issue #3): hand-computed components, zero at rest, finite
+//! Every force model: hand-computed components, zero at rest, finite
 //! everywhere, mirror symmetry, no energy from drag, and Lighthill's mean thrust.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
