@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use tursiops::gait::Pattern;
 use tursiops_calibrate::Parameter;
+
+use crate::values::{self, ModelArg, Six, TankArg};
 
 /// Simulate how bionic underwater robots swim and turn.
 #[derive(Debug, Parser)]
@@ -52,8 +55,8 @@ pub struct BenchArgs {
     pub repeat: usize,
     /// Force model to time on the standard case's gait: a model file, `paper` (the
     /// embedded default) or `none`.
-    #[arg(long, value_name = "M", default_value = "paper")]
-    pub model: String,
+    #[arg(long, value_name = "M", default_value = "paper", value_parser = values::model)]
+    pub model: ModelArg,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -127,9 +130,10 @@ pub struct ForcesArgs {
         long,
         value_name = "U,V,W,P,Q,R",
         default_value = "0.3,0,0,0,0,0",
-        allow_negative_numbers = true
+        allow_hyphen_values = true,
+        value_parser = values::state
     )]
-    pub state: String,
+    pub state: Six,
     /// Joint angles, degrees: NAME=DEG,NAME=DEG.
     #[arg(long, value_name = "NAME=DEG,...", allow_negative_numbers = true)]
     pub joints: Option<String>,
@@ -147,8 +151,8 @@ pub struct ForcesArgs {
 #[derive(Debug, Args)]
 pub struct CompareArgs {
     /// Comma list of force models (files, `paper`, `none`).
-    #[arg(long, value_name = "M,M,...")]
-    pub models: String,
+    #[arg(long, value_name = "M,M,...", value_delimiter = ',', required = true, value_parser = values::model)]
+    pub models: Vec<ModelArg>,
     #[command(flatten)]
     pub gait: GaitArgs,
     /// Worker threads.
@@ -245,8 +249,8 @@ pub struct SetupArgs {
     pub robot: Option<PathBuf>,
     /// Force model: a model file, `paper` (the embedded, calibrated default) or `none` (no
     /// fluid forces).
-    #[arg(long, value_name = "M", default_value = "paper")]
-    pub model: String,
+    #[arg(long, value_name = "M", default_value = "paper", value_parser = values::model)]
+    pub model: ModelArg,
 }
 
 /// Robot, model and gait options shared by the simulating subcommands.
@@ -258,18 +262,18 @@ pub struct GaitArgs {
     #[arg(long, value_name = "FILE")]
     pub gait: Option<PathBuf>,
     /// Turning pattern: straight, I, II, III or IV (default straight).
-    #[arg(long, value_name = "P")]
-    pub pattern: Option<String>,
+    #[arg(long, value_name = "P", value_parser = values::pattern())]
+    pub pattern: Option<Pattern>,
     /// Turn direction of the fin asymmetry; `right` mirrors the whole gait (default left).
     #[arg(long, value_enum)]
     pub direction: Option<DirectionArg>,
     /// Pectoral fin frequency, Hz (Patterns I, II, IV; default 1). `sweep` takes a comma list.
-    #[arg(long = "freq", value_name = "HZ", allow_negative_numbers = true)]
-    pub freq: Option<String>,
+    #[arg(long = "freq", value_name = "HZ", value_delimiter = ',', allow_hyphen_values = true, value_parser = values::number)]
+    pub freq: Option<Vec<f64>>,
     /// Head yaw offset, degrees, positive to the left (Patterns III, IV; default 0).
     /// `sweep` takes a comma list.
-    #[arg(long = "head-deg", value_name = "DEG", allow_negative_numbers = true)]
-    pub head_deg: Option<String>,
+    #[arg(long = "head-deg", value_name = "DEG", value_delimiter = ',', allow_hyphen_values = true, value_parser = values::number)]
+    pub head_deg: Option<Vec<f64>>,
     /// Caudal offset (bias), degrees: how a fish with a yawing tail turns.
     #[arg(
         long = "caudal-bias-deg",
@@ -363,15 +367,16 @@ pub struct GaitArgs {
     pub no_munk: bool,
     /// Tank walls as colliders (rapier integrator only): `paper` for the paper's
     /// 6.0 x 4.0 x 1.5 m tank, or LX,LY,LZ in metres; centred on the start point.
-    #[arg(long, value_name = "paper|LX,LY,LZ")]
-    pub tank: Option<String>,
+    #[arg(long, value_name = "paper|LX,LY,LZ", value_parser = values::tank)]
+    pub tank: Option<TankArg>,
     /// Initial body-frame twist vx,vy,vz,wx,wy,wz (m/s, rad/s).
     #[arg(
         long = "initial-twist",
         value_name = "VX,VY,VZ,WX,WY,WZ",
-        allow_negative_numbers = true
+        allow_hyphen_values = true,
+        value_parser = values::twist
     )]
-    pub initial_twist: Option<String>,
+    pub initial_twist: Option<Six>,
 }
 
 #[derive(Debug, Args)]

@@ -54,20 +54,10 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         },
     )?;
     if let Some(out) = &a.out {
-        let when = std::process::Command::new("date")
-            .arg("-u")
-            .arg("+%Y-%m-%dT%H:%M:%SZ")
-            .output()
-            .ok()
-            .and_then(|o| String::from_utf8(o.stdout).ok())
-            .map(|s| s.trim().to_string())
-            .unwrap_or_default();
+        let when = utc_now();
         let text = calibrated_model(&setup, &cal, &a.data, &when)?;
         let mut inputs: Vec<&Path> = vec![a.data.as_path()];
-        let mp = Path::new(&a.setup.model);
-        if mp.exists() {
-            inputs.push(mp);
-        }
+        inputs.extend(a.setup.model.file().map(|p| p.as_path()));
         write_atomic(
             out,
             format!(
@@ -151,8 +141,45 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The current time as an ISO 8601 UTC timestamp, `YYYY-MM-DDTHH:MM:SSZ`, for the
+/// calibrated file's provenance (the civil date from days since 1970 by Hinnant's
+/// algorithm).
+fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    iso_utc(secs)
+}
+
+fn iso_utc(secs: u64) -> String {
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
 #[cfg(test)]
 mod tests {
+    /// Known instants: the epoch, a leap day, the end of a century year.
+    #[test]
+    fn timestamps_are_iso_utc() {
+        assert_eq!(super::iso_utc(0), "1970-01-01T00:00:00Z");
+        assert_eq!(super::iso_utc(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(super::iso_utc(1_798_761_599), "2026-12-31T23:59:59Z");
+    }
+
     use clap::ValueEnum;
 
     use super::*;

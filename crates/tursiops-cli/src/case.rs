@@ -1,17 +1,18 @@
 //! From flags to a validated simulation case.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
-use tursiops::gait::{Direction, GaitParams, GaitSpec, JointNames, Pattern, PatternGait};
+use tursiops::gait::{Direction, GaitParams, GaitSpec, JointNames, PatternGait};
 use tursiops::hydro::{ForceModel, ModelSpec};
 use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
 use tursiops::{Simulation, SimulationResult};
 
 use crate::args::{DirectionArg, GaitArgs, IntegratorArg, SetupArgs};
-use crate::output::{RunRecord, finite};
+use crate::output::{RunRecord, angle_deg, finite};
+use crate::values::{ModelArg, TankArg};
 
 pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
     Ok(match path {
@@ -20,47 +21,12 @@ pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
     })
 }
 
-pub fn load_model_spec(name: &str) -> anyhow::Result<ModelSpec> {
-    Ok(match name {
-        "paper" | "default" => ModelSpec::paper()?,
-        "none" => ModelSpec::none(),
-        path => {
-            let p = Path::new(path);
-            if !p.exists() {
-                bail!("--model {path}: no such model file (use a path, `paper` or `none`)");
-            }
-            ModelSpec::load(p)?
-        }
+pub fn load_model_spec(model: &ModelArg) -> anyhow::Result<ModelSpec> {
+    Ok(match model {
+        ModelArg::Paper => ModelSpec::paper()?,
+        ModelArg::None => ModelSpec::none(),
+        ModelArg::File(p) => ModelSpec::load(p)?,
     })
-}
-
-/// Parses a comma list of finite numbers given to `flag`.
-pub fn parse_list(flag: &str, s: &str) -> anyhow::Result<Vec<f64>> {
-    let values: Vec<f64> = s
-        .split(',')
-        .map(str::trim)
-        .filter(|p| !p.is_empty())
-        .map(|p| {
-            p.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .with_context(|| format!("{flag} {s}: `{p}` is not a finite number"))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    if values.is_empty() {
-        bail!("{flag} {s}: no values");
-    }
-    Ok(values)
-}
-
-/// Parses the six comma-separated numbers of a twist given to `flag`; `names` spells them
-/// out in the error.
-pub fn parse_six(flag: &str, s: &str, names: &str) -> anyhow::Result<[f64; 6]> {
-    let v = parse_list(flag, s)?;
-    if v.len() != 6 {
-        bail!("{flag} {s}: expected six comma-separated numbers {names}");
-    }
-    Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
 }
 
 fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
@@ -123,8 +89,8 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         }
         None => (base, JointNames::default()),
     };
-    if let Some(p) = &a.pattern {
-        params.pattern = p.parse::<Pattern>()?;
+    if let Some(p) = a.pattern {
+        params.pattern = p;
     }
     if let Some(d) = a.direction {
         params.direction = match d {
@@ -138,7 +104,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         bail!("--dt {dt_s}: longer than --duration {duration_s}");
     }
     let freq_hz = match &a.freq {
-        Some(s) => parse_list("--freq", s)?,
+        Some(v) => v.clone(),
         None => vec![params.pectoral_frequency_hz],
     };
     if params.pattern.uses_fins() {
@@ -147,8 +113,8 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         }
     }
     let head_deg = match &a.head_deg {
-        Some(s) => parse_list("--head-deg", s)?,
-        None => vec![params.head_offset_rad.to_degrees()],
+        Some(v) => v.clone(),
+        None => vec![angle_deg(params.head_offset_rad)],
     };
     if let Some(v) = a.caudal_freq_hz {
         params.caudal_frequency_hz = positive("--caudal-freq", v)?;
@@ -184,35 +150,24 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         ),
         IntegratorArg::Rapier => (IntegratorKind::Rapier, "rapier"),
     };
-    let tank = match a.tank.as_deref() {
+    let tank = match a.tank {
         None => None,
         Some(_) if integrator != IntegratorKind::Rapier => {
             bail!(
                 "--tank: tank walls need --integrator rapier (the native integrators have no contacts)"
             )
         }
-        Some("paper") => Some(Tank::paper()),
-        Some(s) => {
-            let v = parse_list("--tank", s)?;
-            if v.len() != 3 || v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-                bail!("--tank {s}: expected `paper` or three positive lengths LX,LY,LZ in metres");
-            }
-            Some(Tank {
-                size_m: [v[0], v[1], v[2]],
-                ..Tank::paper()
-            })
-        }
+        Some(TankArg::Paper) => Some(Tank::paper()),
+        Some(TankArg::Size(size_m)) => Some(Tank {
+            size_m,
+            ..Tank::paper()
+        }),
     };
-    let twist = match &a.initial_twist {
-        Some(s) => parse_six("--initial-twist", s, "vx,vy,vz,wx,wy,wz")?,
-        None => [0.0; 6],
-    };
+    let twist = a.initial_twist.map_or([0.0; 6], |t| t.0);
     let mut inputs: Vec<PathBuf> = Vec::new();
     inputs.extend(a.setup.robot.iter().cloned());
     inputs.extend(a.gait.iter().cloned());
-    if Path::new(&a.setup.model).exists() {
-        inputs.push(PathBuf::from(&a.setup.model));
-    }
+    inputs.extend(a.setup.model.file().cloned());
     let base = Case {
         robot,
         model,
@@ -311,7 +266,7 @@ impl Case {
             model: self.model.name.clone(),
             integrator: self.integrator_name.to_string(),
             pectoral_frequency_hz: self.params.pectoral_frequency_hz,
-            head_offset_deg: self.params.head_offset_rad.to_degrees(),
+            head_offset_deg: angle_deg(self.params.head_offset_rad),
             yaw_rate_rad_s: m.yaw_rate_rad_s,
             radius_m: finite(m.radius_m),
             radius_bl: finite(m.radius_bl),

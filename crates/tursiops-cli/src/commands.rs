@@ -16,7 +16,7 @@ use crate::args::{
     SweepArgs,
 };
 use crate::case::{Case, Lists, case, load_model_spec, load_robot};
-use crate::output::{RunRecord, write_atomic};
+use crate::output::{RunRecord, angle_deg, write_atomic};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
@@ -43,7 +43,7 @@ pub fn trajectory_csv(case: &Case, r: &SimulationResult) -> String {
         "# tursiops simulate: pattern={} pectoral_frequency_hz={} head_offset_deg={} model={} integrator={}",
         case.params.pattern,
         case.params.pectoral_frequency_hz,
-        case.params.head_offset_rad.to_degrees(),
+        angle_deg(case.params.head_offset_rad),
         case.model.name,
         case.integrator_name
     );
@@ -324,19 +324,10 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
 fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
-    let names: Vec<&str> = a
-        .models
-        .split(',')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .collect();
-    if names.is_empty() {
-        bail!("--models {}: no models", a.models);
-    }
-    let mut cases = Vec::with_capacity(names.len());
-    for name in &names {
+    let mut cases = Vec::with_capacity(a.models.len());
+    for model in &a.models {
         let mut c = base.with(f, h);
-        c.model = load_model_spec(name)?;
+        c.model = load_model_spec(model)?;
         c.model.build(&c.robot)?;
         cases.push(c);
     }
@@ -372,6 +363,16 @@ fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// One row of `tursiops bench`: the fastest of `--repeat` runs of one integrator.
+#[derive(Debug, serde::Serialize)]
+struct BenchRow {
+    integrator: &'static str,
+    steps: usize,
+    seconds: f64,
+    steps_per_second: f64,
+    us_per_step: f64,
 }
 
 fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
@@ -431,13 +432,13 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
             best = best.min(t0.elapsed().as_secs_f64());
             steps = r.steps;
         }
-        rows.push(json!({
-            "integrator": name,
-            "steps": steps,
-            "seconds": best,
-            "steps_per_second": steps as f64 / best,
-            "us_per_step": best * 1e6 / steps as f64,
-        }));
+        rows.push(BenchRow {
+            integrator: name,
+            steps,
+            seconds: best,
+            steps_per_second: steps as f64 / best,
+            us_per_step: best * 1e6 / steps as f64,
+        });
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
@@ -453,11 +454,7 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         for r in &rows {
             println!(
                 "{:<10} {:>8} {:>12.4} {:>16.0} {:>12.3}",
-                r["integrator"].as_str().unwrap_or(""),
-                r["steps"],
-                r["seconds"].as_f64().unwrap_or(f64::NAN),
-                r["steps_per_second"].as_f64().unwrap_or(f64::NAN),
-                r["us_per_step"].as_f64().unwrap_or(f64::NAN)
+                r.integrator, r.steps, r.seconds, r.steps_per_second, r.us_per_step
             );
         }
     }

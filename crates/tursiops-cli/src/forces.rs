@@ -8,7 +8,6 @@ use tursiops::hydro::{BodyState, ForceInput, ForceModel};
 use tursiops::robot::{JointMotion, Kinematics, Vec3};
 
 use crate::args::ForcesArgs;
-use crate::case::parse_six;
 
 fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
     s.split(',')
@@ -32,7 +31,7 @@ fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
 pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     let (robot, spec) = a.setup.load()?;
     let model = spec.build(&robot)?;
-    let s = parse_six("--state", &a.state, "u,v,w,p,q,r")?;
+    let s = a.state.0;
     let stroke = a.stroke_time_s.unwrap_or(f64::INFINITY);
     if stroke.is_nan() || stroke < 0.0 {
         bail!("--stroke-time {stroke}: must not be negative");

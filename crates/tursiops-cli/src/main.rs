@@ -9,6 +9,7 @@ mod forces;
 mod output;
 mod plot;
 mod validate;
+mod values;
 
 use std::process::ExitCode;
 

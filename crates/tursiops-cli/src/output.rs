@@ -69,3 +69,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8], inputs: &[&Path]) -> anyhow::Resu
 pub fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
+
+/// An angle in degrees as the user wrote it: `rad` converted and rounded to 1e-9 deg, so
+/// that `--head-deg 30` prints `30`, not the `29.999999999999996` of the round trip
+/// through radians.
+pub fn angle_deg(rad: f64) -> f64 {
+    let deg = rad.to_degrees();
+    let rounded = (deg * 1e9).round() / 1e9;
+    if rounded.is_finite() { rounded } else { deg }
+}

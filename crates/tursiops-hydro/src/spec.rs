@@ -199,12 +199,14 @@ choice!(HeadVelocitySpec => HeadVelocity { "local" => Local, "body" => Body });
 impl ModelSpec {
     /// Parses a model file's text; `path` labels errors.
     pub fn from_toml(text: &str, path: &Path) -> Result<ModelSpec, HydroError> {
-        let mut spec: ModelSpec = toml::from_str(text).map_err(|e| HydroError::Parse {
+        let parse_error = |e: toml::de::Error| HydroError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().replace('\n', " ").trim().to_string(),
-        })?;
+        };
+        let raw: toml::Table = toml::from_str(text).map_err(parse_error)?;
+        let mut spec: ModelSpec = toml::from_str(text).map_err(parse_error)?;
         spec.path = path.to_path_buf();
-        spec.raw = toml::from_str(text).unwrap_or_default();
+        spec.raw = raw;
         Ok(spec)
     }
 

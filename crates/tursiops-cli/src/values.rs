@@ -1,0 +1,141 @@
+//! Typed values of the command line's flags, parsed by clap: a number list's items, a
+//! twist, a tank, a force model, a pattern. Each parser refuses a malformed value with
+//! one line that clap prefixes with the flag and the value.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use tursiops::gait::Pattern;
+
+/// One finite number (an item of a comma list: empty items are refused).
+pub fn number(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    if t.is_empty() {
+        return Err("an empty item (two commas, or a comma at an end)".into());
+    }
+    t.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("`{t}` is not a finite number"))
+}
+
+/// `n` comma-separated finite numbers; `names` spells them out in the error.
+fn numbers<const N: usize>(s: &str, names: &str) -> Result<[f64; N], String> {
+    let v: Vec<f64> = s.split(',').map(number).collect::<Result<_, _>>()?;
+    v.try_into()
+        .map_err(|_| format!("expected {N} comma-separated numbers {names}"))
+}
+
+/// A body-frame twist or state: six numbers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Six(pub [f64; 6]);
+
+/// `vx,vy,vz,wx,wy,wz`.
+pub fn twist(s: &str) -> Result<Six, String> {
+    numbers::<6>(s, "vx,vy,vz,wx,wy,wz").map(Six)
+}
+
+/// `u,v,w,p,q,r`.
+pub fn state(s: &str) -> Result<Six, String> {
+    numbers::<6>(s, "u,v,w,p,q,r").map(Six)
+}
+
+/// The tank of `--tank`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TankArg {
+    /// The paper's 6.0 x 4.0 x 1.5 m tank.
+    Paper,
+    /// A tank of this inner size, m.
+    Size([f64; 3]),
+}
+
+/// `paper` or `LX,LY,LZ`, three positive lengths in metres.
+pub fn tank(s: &str) -> Result<TankArg, String> {
+    if s.trim() == "paper" {
+        return Ok(TankArg::Paper);
+    }
+    let bad = "expected `paper` or three positive lengths LX,LY,LZ in metres";
+    let v = numbers::<3>(s, "LX,LY,LZ").map_err(|e| format!("{e}; {bad}"))?;
+    if v.iter().any(|x| *x <= 0.0) {
+        return Err(bad.into());
+    }
+    Ok(TankArg::Size(v))
+}
+
+/// A force model named on the command line.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelArg {
+    /// `paper`: the embedded, calibrated default.
+    Paper,
+    /// `none`: no fluid forces.
+    None,
+    /// A model file.
+    File(PathBuf),
+}
+
+impl ModelArg {
+    /// The model file, if the model is one.
+    pub fn file(&self) -> Option<&PathBuf> {
+        match self {
+            ModelArg::File(p) => Some(p),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for ModelArg {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelArg::Paper => f.write_str("paper"),
+            ModelArg::None => f.write_str("none"),
+            ModelArg::File(p) => write!(f, "{}", p.display()),
+        }
+    }
+}
+
+/// `paper` (or `default`), `none`, or the path of an existing model file.
+pub fn model(s: &str) -> Result<ModelArg, String> {
+    match s.trim() {
+        "" => Err("an empty item; use a path, `paper` or `none`".into()),
+        "paper" | "default" => Ok(ModelArg::Paper),
+        "none" => Ok(ModelArg::None),
+        path => {
+            let p = PathBuf::from(path);
+            if p.exists() {
+                Ok(ModelArg::File(p))
+            } else {
+                Err("no such model file (use a path, `paper` or `none`)".into())
+            }
+        }
+    }
+}
+
+/// The patterns' labels, listed by `--help`.
+pub fn pattern() -> impl TypedValueParser<Value = Pattern> {
+    PossibleValuesParser::new(["straight", "I", "II", "III", "IV"])
+        .try_map(|s| s.parse::<Pattern>())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_refuse_empty_items_and_wrong_lengths() {
+        assert!(number("").is_err());
+        assert!(number(" 1.5 ").is_ok_and(|v| v == 1.5));
+        assert!(number("nan").is_err() && number("inf").is_err() && number("x").is_err());
+        assert!(twist("0,,0,0,0,0,0").is_err());
+        assert!(twist("1,2,3").is_err());
+        assert_eq!(
+            twist("0.3,0,0,0,0,-0.2"),
+            Ok(Six([0.3, 0.0, 0.0, 0.0, 0.0, -0.2]))
+        );
+        assert_eq!(tank("paper"), Ok(TankArg::Paper));
+        assert!(tank("6,-4,1.5").is_err() && tank("6,4").is_err() && tank("6,,4").is_err());
+        assert_eq!(tank("6,4,1.5"), Ok(TankArg::Size([6.0, 4.0, 1.5])));
+        assert_eq!(model("paper"), Ok(ModelArg::Paper));
+        assert!(model("").is_err() && model("no/such/file.toml").is_err());
+    }
+}
