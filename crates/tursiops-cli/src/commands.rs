@@ -513,7 +513,7 @@ fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
         })
         .collect();
     let surfaces: Vec<_> = robot
-        .surfaces
+        .surfaces()
         .iter()
         .map(|s| {
             json!({
@@ -524,18 +524,18 @@ fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
             })
         })
         .collect();
-    let am = robot.added_mass.diagonal;
+    let am = robot.added_mass().diagonal;
     let v = json!({
         "name": robot.name(),
         "source": robot.source(),
         "mass_kg": rb.mass_kg,
         "com_m": [rb.com_m.x, rb.com_m.y, rb.com_m.z],
         "inertia_kg_m2": [[i[(0,0)], i[(0,1)], i[(0,2)]], [i[(1,0)], i[(1,1)], i[(1,2)]], [i[(2,0)], i[(2,1)], i[(2,2)]]],
-        "body_length_m": robot.body.length_m,
-        "wetted_area_m2": robot.body.wetted_area_m2,
-        "buoyancy_volume_m3": robot.body.buoyancy_volume_m3,
+        "body_length_m": robot.body().length_m,
+        "wetted_area_m2": robot.body().wetted_area_m2,
+        "buoyancy_volume_m3": robot.body().buoyancy_volume_m3,
         "added_mass": {"surge_kg": am[0], "sway_kg": am[1], "heave_kg": am[2], "roll_kg_m2": am[3], "pitch_kg_m2": am[4], "yaw_kg_m2": am[5]},
-        "head_area_m2": robot.head.as_ref().map(|h| h.area_m2),
+        "head_area_m2": robot.head().map(|h| h.area_m2),
         "joints": joints,
         "surfaces": surfaces,
         "geometry": {
@@ -570,11 +570,13 @@ fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
     );
     println!(
         "  length            {:.3} m, wetted area {:.3} m^2",
-        robot.body.length_m, robot.body.wetted_area_m2
+        robot.body().length_m,
+        robot.body().wetted_area_m2
     );
     println!(
         "  volume (geometry) {:.5} m^3 (buoyancy volume {:.5} m^3)",
-        geo.volume_m3, robot.body.buoyancy_volume_m3
+        geo.volume_m3,
+        robot.body().buoyancy_volume_m3
     );
     println!("  joints:");
     for j in robot.joints() {
@@ -589,13 +591,13 @@ fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
         }
     }
     println!("  fins:");
-    for s in &robot.surfaces {
+    for s in robot.surfaces() {
         println!(
             "    {:<22} {:?} area {:.3} m^2, chord {:.3} m, AR {:.2}",
             links[s.link.0].name, s.role, s.area_m2, s.chord_m, s.aspect_ratio
         );
     }
-    if let Some(h) = &robot.head {
+    if let Some(h) = robot.head() {
         println!(
             "    {:<22} head area {:.3} m^2",
             links[h.link.0].name, h.area_m2

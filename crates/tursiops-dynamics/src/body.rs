@@ -52,7 +52,7 @@ impl BodyDynamics {
         }
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&rb.inertia_kg_m2);
         let mut added = Matrix6::zeros();
-        for (i, a) in robot.added_mass.diagonal.iter().enumerate() {
+        for (i, a) in robot.added_mass().diagonal.iter().enumerate() {
             added[(i, i)] = *a;
         }
         BodyDynamics::new(m, added, options)

@@ -231,7 +231,7 @@ fn upright_posture_turns_the_fin_normals_forward_in_the_fin_patterns_only() {
         k.update(&r, &m);
         let swing = |name: &str| m[r.joint_id(name).unwrap().0].angle_rad;
         let fins: Vec<_> = r
-            .surfaces
+            .surfaces()
             .iter()
             .zip(&k.surfaces)
             .filter(|(s, _)| s.role == tursiops_robot::SurfaceRole::Pectoral)

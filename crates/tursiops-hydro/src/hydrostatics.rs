@@ -19,7 +19,7 @@ impl ForceModel for Hydrostatics {
     #[inline]
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
         let robot = input.robot;
-        let g = robot.fluid.gravity_m_s2;
+        let g = robot.fluid().gravity_m_s2;
         // The world's downward unit vector in the body frame, -R^T e_z: minus the third
         // row of the rotation matrix of the unit quaternion (w, x, y, z) (eq. 36 as
         // corrected), a third of the work of rotating a general vector.
@@ -31,10 +31,10 @@ impl ForceModel for Hydrostatics {
             2.0 * (x * x + y * y) - 1.0,
         );
         let weight = self.mass_kg * g * down;
-        let buoyancy = -robot.fluid.density_kg_m3 * g * robot.body.buoyancy_volume_m3 * down;
+        let buoyancy = -robot.fluid().density_kg_m3 * g * robot.body().buoyancy_volume_m3 * down;
         Wrench {
             force: weight + buoyancy,
-            torque: robot.body.centre_of_buoyancy_m.cross(&buoyancy),
+            torque: robot.body().centre_of_buoyancy_m.cross(&buoyancy),
         }
     }
 

@@ -58,8 +58,8 @@ impl ForceModel for Lighthill {
 
     fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
         let robot = input.robot;
-        let rho = robot.fluid.density_kg_m3;
-        for (surface, k) in robot.surfaces.iter().zip(&input.kinematics.surfaces) {
+        let rho = robot.fluid().density_kg_m3;
+        for (surface, k) in robot.surfaces().iter().zip(&input.kinematics.surfaces) {
             if surface.role != SurfaceRole::Caudal {
                 continue;
             }

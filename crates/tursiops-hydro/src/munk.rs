@@ -20,7 +20,7 @@ pub struct MunkRelief {
 impl ForceModel for MunkRelief {
     #[inline]
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
-        let a = input.robot.added_mass.diagonal;
+        let a = input.robot.added_mass().diagonal;
         let v = input.body.linear_velocity_m_s;
         let p = Vec3::new(a[0] * v.x, a[1] * v.y, a[2] * v.z);
         Wrench {

@@ -119,19 +119,16 @@ pub struct QuasiSteady {
     /// edge: the force stays normal to the plate, as on flapping plates) to 1 (attached
     /// flow round a rounded leading edge, thin-aerofoil theory).
     pub leading_edge_suction: f64,
-    /// The robot's constants, precomputed by [`QuasiSteady::prepare`]; computed per
-    /// evaluation when empty (the default) or when they do not match the robot
-    /// evaluated. Opaque: leave it at its default and call `prepare`.
+    /// The constants of the robot it was prepared for ([`QuasiSteady::prepare`]); an
+    /// evaluation uses them for that robot ([`Robot::id`]) and computes them element by
+    /// element for any other. Opaque: leave it at its default and call `prepare`.
     pub prepared: PreparedConstants,
 }
 
 /// The constants of one drag or lift element that depend only on the robot and the fluid:
-/// what every evaluation would otherwise divide again. `key` holds the inputs they came
-/// from, so that a table prepared for one robot is never used for another.
+/// what every evaluation would otherwise divide again.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct ElementConstants {
-    /// `(area, Reynolds length, chord, aspect ratio)` of the element.
-    key: [f64; 4],
     /// The drag law's factor, `1/2 rho S 15.4 (nu/l)^0.4`: the drag is
     /// `-factor |V|^0.6 V` (eqs. 9, 23, 28, 32; see [`drag_coefficient`]).
     drag: f64,
@@ -150,7 +147,6 @@ impl ElementConstants {
     fn of_surface(s: &Surface, rho: f64, nu: f64) -> Self {
         let (area, l, chord, ar) = (s.area_m2, s.reynolds_length_m, s.chord_m, s.aspect_ratio);
         ElementConstants {
-            key: [area, l, chord, ar],
             // 1/2 rho S 15.4 (nu/l) (l/nu)^0.6, the factor of |V|^0.6 in drag_coefficient.
             drag: drag_coefficient(rho, area, l, nu, 1.0),
             half_rho_area: 0.5 * rho * area,
@@ -159,33 +155,22 @@ impl ElementConstants {
             inv_pi_ar: 1.0 / (std::f64::consts::PI * ar),
         }
     }
-
-    #[inline]
-    fn matches(&self, area: f64, reynolds_length: f64, chord: f64, ar: f64) -> bool {
-        // Non-short-circuiting: four compares and no branches (a slice compare cost more
-        // than the divisions it saves).
-        let [a, l, c, r] = self.key;
-        (a == area) & (l == reynolds_length) & (c == chord) & (r == ar)
-    }
 }
 
-/// The drag-law factor of a bluff element (head, body), with the `(area, Reynolds
-/// length)` it came from.
+/// The drag-law factor of a bluff element (head, body).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct BluffConstants {
-    key: [f64; 2],
     drag: f64,
 }
 
 impl BluffConstants {
     fn new(area: f64, reynolds_length: f64, rho: f64, nu: f64) -> Self {
         BluffConstants {
-            key: [area, reynolds_length],
             drag: drag_coefficient(rho, area, reynolds_length, nu, 1.0),
         }
     }
 
-    /// The factor of `|V|^0.6` in the drag, from the table when it matches.
+    /// The factor of `|V|^0.6` in the drag, from the table when there is one.
     #[inline]
     fn lookup(
         prepared: Option<&BluffConstants>,
@@ -195,8 +180,8 @@ impl BluffConstants {
         nu: f64,
     ) -> f64 {
         match prepared {
-            Some(c) if (c.key[0] == area) & (c.key[1] == reynolds_length) => c.drag,
-            _ => drag_coefficient(rho, area, reynolds_length, nu, 1.0),
+            Some(c) => c.drag,
+            None => drag_coefficient(rho, area, reynolds_length, nu, 1.0),
         }
     }
 }
@@ -205,7 +190,8 @@ impl BluffConstants {
 /// [`QuasiSteady::prepare`] folds them into the model (opaque; the default is empty).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PreparedConstants {
-    fluid: [f64; 2],
+    /// [`Robot::id`] of the robot they belong to (`None`: not prepared).
+    robot: Option<u64>,
     surfaces: Vec<ElementConstants>,
     head: Option<BluffConstants>,
     body: Option<BluffConstants>,
@@ -276,23 +262,22 @@ impl QuasiSteady {
     /// Precomputes the constants of `robot`'s fins, head and body (areas, Reynolds
     /// lengths, chords, aspect ratios and the fluid folded into the drag and lift
     /// factors), so that evaluation divides by none of them. Model files built with a
-    /// robot are prepared for it. Evaluating another robot stays correct: each element's
-    /// constants are checked against the robot evaluated and recomputed where they
-    /// differ.
+    /// robot are prepared for it. Evaluating another robot stays correct: the constants
+    /// are used for the robot they were prepared for ([`Robot::id`]) and computed per
+    /// element for any other.
     pub fn prepare(&mut self, robot: &Robot) {
-        let rho = robot.fluid.density_kg_m3;
-        let nu = robot.fluid.kinematic_viscosity_m2_s;
-        let b = &robot.body;
+        let rho = robot.fluid().density_kg_m3;
+        let nu = robot.fluid().kinematic_viscosity_m2_s;
+        let b = robot.body();
         self.prepared = PreparedConstants {
-            fluid: [rho, nu],
+            robot: Some(robot.id()),
             surfaces: robot
-                .surfaces
+                .surfaces()
                 .iter()
                 .map(|s| ElementConstants::of_surface(s, rho, nu))
                 .collect(),
             head: robot
-                .head
-                .as_ref()
+                .head()
                 .map(|h| BluffConstants::new(h.area_m2, h.reynolds_length_m, rho, nu)),
             body: Some(BluffConstants::new(b.wetted_area_m2, b.length_m, rho, nu)),
         };
@@ -483,11 +468,11 @@ impl QuasiSteady {
         sink: &mut impl FnMut(&'static str, Wrench),
     ) {
         let robot = input.robot;
-        let rho = robot.fluid.density_kg_m3;
-        let nu = robot.fluid.kinematic_viscosity_m2_s;
+        let rho = robot.fluid().density_kg_m3;
+        let nu = robot.fluid().kinematic_viscosity_m2_s;
         let body = input.body;
-        let prepared = &self.prepared;
-        let same_fluid = (prepared.fluid[0] == rho) & (prepared.fluid[1] == nu);
+        // The prepared constants, when they are this robot's (one compare per evaluation).
+        let prepared = Some(&self.prepared).filter(|p| p.robot == Some(robot.id()));
         // One division per evaluation, not one per fin.
         let inv_e = if self.induced_drag_efficiency > 0.0 {
             1.0 / self.induced_drag_efficiency
@@ -495,25 +480,15 @@ impl QuasiSteady {
             0.0
         };
         for (i, (surface, k)) in robot
-            .surfaces
+            .surfaces()
             .iter()
             .zip(&input.kinematics.surfaces)
             .enumerate()
         {
             let computed;
-            let c = match prepared.surfaces.get(i) {
-                Some(c)
-                    if same_fluid
-                        && c.matches(
-                            surface.area_m2,
-                            surface.reynolds_length_m,
-                            surface.chord_m,
-                            surface.aspect_ratio,
-                        ) =>
-                {
-                    c
-                }
-                _ => {
+            let c = match prepared.and_then(|p| p.surfaces.get(i)) {
+                Some(c) => c,
+                None => {
                     computed = ElementConstants::of_surface(surface, rho, nu);
                     &computed
                 }
@@ -533,19 +508,19 @@ impl QuasiSteady {
             }
         }
         // Head drag and its moment, eqs. 27-30.
-        if let (Some(head), Some(k)) = (robot.head.as_ref(), input.kinematics.head.as_ref()) {
+        if let (Some(head), Some(k)) = (robot.head(), input.kinematics.head.as_ref()) {
             let v = match self.head_velocity {
                 HeadVelocity::Local => body.point_velocity(&k.position_m, &k.velocity_m_s),
                 HeadVelocity::Body => body.linear_velocity_m_s,
             };
-            let head_table = prepared.head.as_ref().filter(|_| same_fluid);
+            let head_table = prepared.and_then(|p| p.head.as_ref());
             let f = self.bluff_drag(head_table, head.area_m2, head.reynolds_length_m, v, rho, nu);
             sink("head_drag", Wrench::at_point(f, k.position_m));
         }
         // Body drag at the centre of mass, eqs. 31-32, with the wetted area S.
         let v = body.linear_velocity_m_s;
-        let b = &robot.body;
-        let body_table = prepared.body.as_ref().filter(|_| same_fluid);
+        let b = robot.body();
+        let body_table = prepared.and_then(|p| p.body.as_ref());
         sink(
             "body_drag",
             Wrench {

@@ -108,7 +108,7 @@ fn strips(body: &tursiops_robot::BodyData, n: usize) -> Vec<[f64; 4]> {
 impl Resistive {
     /// Precomputes the body strips for `robot`, so that evaluation does no geometry.
     pub fn prepare(&mut self, robot: &tursiops_robot::Robot) {
-        self.strip_geometry = strips(&robot.body, self.strips);
+        self.strip_geometry = strips(robot.body(), self.strips);
         let mut row = [0.0; 6];
         self.strip_moments = Vec::with_capacity(self.strip_geometry.len() + 1);
         for &[x, h_dx, _, p_dx] in &self.strip_geometry {
@@ -209,12 +209,12 @@ impl Resistive {
     #[inline]
     fn evaluate(&self, input: &ForceInput<'_>, sink: &mut impl FnMut(&'static str, Wrench)) {
         let robot = input.robot;
-        let rho = robot.fluid.density_kg_m3;
+        let rho = robot.fluid().density_kg_m3;
         let body = input.body;
         // Fins with both coefficients zero (a model that keeps the resistive theory for
         // the head or body only) contribute nothing: skip them.
         let fins: &[_] = if self.fin_normal != 0.0 || self.fin_tangential != 0.0 {
-            &robot.surfaces
+            robot.surfaces()
         } else {
             &[]
         };
@@ -248,14 +248,14 @@ impl Resistive {
             sink(name, Wrench::at_point(f, k.position_m));
         }
         if self.include_head
-            && let (Some(head), Some(k)) = (robot.head.as_ref(), input.kinematics.head.as_ref())
+            && let (Some(head), Some(k)) = (robot.head(), input.kinematics.head.as_ref())
         {
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
             let axis = k.normal; // the head link's x axis
             let v_axial = axis.dot(&v);
             let v_perp = v - axis * v_axial;
-            let side_area = head.reynolds_length_m * robot.body.height_m;
-            let h = robot.body.height_m;
+            let side_area = head.reynolds_length_m * robot.body().height_m;
+            let h = robot.body().height_m;
             let mut f = quad(self.head_cross_flow, side_area, rho, v_perp)
                 + quad_along(self.body_axial, head.area_m2, rho, axis, v_axial);
             // Allen and Perkins's potential term: twice the base section's lateral
@@ -278,7 +278,7 @@ impl Resistive {
         }
         let computed;
         let geometry: &[[f64; 4]] = if self.strip_geometry.is_empty() {
-            computed = strips(&robot.body, self.strips);
+            computed = strips(robot.body(), self.strips);
             &computed
         } else {
             &self.strip_geometry

@@ -362,8 +362,8 @@ fn hydrostatics_match_eqs_34_to_39_by_hand() {
 fn hydrostatics_follow_the_attitude_at_any_angle() {
     let robot = Robot::dolphin().unwrap();
     let kin = Kinematics::new(&robot);
-    let (m, g) = (14.0, robot.fluid.gravity_m_s2);
-    let lift = robot.fluid.density_kg_m3 * g * robot.body.buoyancy_volume_m3;
+    let (m, g) = (14.0, robot.fluid().gravity_m_s2);
+    let lift = robot.fluid().density_kg_m3 * g * robot.body().buoyancy_volume_m3;
     for (roll, pitch, yaw) in [
         (0.0, 0.0, 0.0),
         (0.3, -0.7, 2.0),
@@ -384,7 +384,7 @@ fn hydrostatics_follow_the_attitude_at_any_angle() {
             (w.force - (m * g * down + buoyancy)).norm() < 1e-12,
             "{roll} {pitch} {yaw}"
         );
-        let torque = robot.body.centre_of_buoyancy_m.cross(&buoyancy);
+        let torque = robot.body().centre_of_buoyancy_m.cross(&buoyancy);
         assert!((w.torque - torque).norm() < 1e-12, "{roll} {pitch} {yaw}");
     }
 }

@@ -2,12 +2,14 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
+use std::path::Path;
+
 use nalgebra::UnitQuaternion;
 use tursiops_hydro::{
     BodyState, ForceInput, ForceModel, LiftLaw, ModelSpec, QuasiSteady, Wrench, drag_coefficient,
     wagner_factor,
 };
-use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
+use tursiops_robot::{DOLPHIN_HYDRO, DOLPHIN_URDF, JointMotion, Kinematics, Robot, Vec3};
 
 fn setup() -> (Robot, Kinematics) {
     let r = Robot::dolphin().unwrap();
@@ -305,16 +307,30 @@ fn a_model_prepared_for_another_robot_recomputes_its_constants() {
         induced_drag_efficiency: 1.0,
         ..QuasiSteady::default()
     };
-    let mut bigger_fin = dolphin.clone();
-    bigger_fin.surfaces[1].area_m2 *= 2.0;
-    let mut denser = dolphin.clone();
-    denser.fluid.density_kg_m3 = 1025.0;
-    let mut longer_head = dolphin.clone();
-    if let Some(h) = longer_head.head.as_mut() {
-        h.reynolds_length_m *= 1.5;
-    }
-    let mut longer_body = dolphin.clone();
-    longer_body.body.length_m *= 1.2;
+    // The dolphin with one value of its hydro file changed: a robot of its own.
+    let variant = |from: &str, to: &str| {
+        assert!(DOLPHIN_HYDRO.contains(from), "{from}");
+        Robot::from_strs(
+            DOLPHIN_URDF,
+            Path::new("robots/dolphin.urdf"),
+            &DOLPHIN_HYDRO.replacen(from, to, 1),
+            Path::new("robots/dolphin.hydro.toml"),
+            "variant",
+        )
+        .unwrap()
+    };
+    let bigger_fin = variant("area_m2 = 0.020", "area_m2 = 0.040");
+    let denser = variant("density_kg_m3 = 1000.0", "density_kg_m3 = 1025.0");
+    let longer_head = variant("reynolds_length_m = 0.270", "reynolds_length_m = 0.405");
+    let longer_body = variant("length_m = 1.011", "length_m = 1.213");
+    // A clone is the same robot: the prepared constants serve it, bit for bit.
+    let clone = dolphin.clone();
+    assert_eq!(clone.id(), dolphin.id());
+    let (k, body) = moving_fins(&clone);
+    assert_eq!(
+        eval(&prepared, &clone, &k, &body),
+        eval(&prepared, &dolphin, &k, &body)
+    );
     for other in [&bigger_fin, &denser, &longer_head, &longer_body] {
         let (k, body) = moving_fins(other);
         let want = eval(&plain, other, &k, &body);

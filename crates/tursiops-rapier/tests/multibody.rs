@@ -7,7 +7,7 @@ use tursiops_dynamics::{
 };
 use tursiops_hydro::{ForceInput, ForceModel, Wrench};
 use tursiops_rapier::{RapierOptions, RapierSimulator, Tank};
-use tursiops_robot::{JointMotion, JointTrajectory, Robot, Vec3};
+use tursiops_robot::{AddedMass, JointMotion, JointTrajectory, Robot, Vec3};
 
 /// Every joint held at zero.
 struct Still;
@@ -105,8 +105,9 @@ fn a_body_coasting_straight_keeps_its_speed_exactly() {
 #[test]
 fn joints_land_on_the_gait_angles_and_their_inertia_moves_the_body() {
     // In vacuum (no added mass): the multibody's own momentum is then conserved.
-    let mut robot = Robot::dolphin().unwrap();
-    robot.added_mass.diagonal = [0.0; 6];
+    let robot = Robot::dolphin()
+        .unwrap()
+        .with_added_mass(AddedMass { diagonal: [0.0; 6] });
     let mut sim =
         RapierSimulator::new(&robot, &(), &Wave, RapierOptions::default(), &State::rest()).unwrap();
     let mut motions = vec![JointMotion::default(); robot.joints().len()];

@@ -280,8 +280,8 @@ impl Kinematics {
             .collect();
         let mut k = Kinematics {
             slots,
-            surfaces: vec![ElementKinematics::default(); robot.surfaces.len()],
-            head: robot.head.as_ref().map(|_| ElementKinematics::default()),
+            surfaces: vec![ElementKinematics::default(); robot.surfaces().len()],
+            head: robot.head().map(|_| ElementKinematics::default()),
         };
         let rest = vec![JointMotion::default(); robot.joints().len()];
         k.update(robot, &rest);
@@ -330,7 +330,7 @@ impl Kinematics {
             child.motion = Some(m);
             child.changed = true;
         }
-        for (out, s) in self.surfaces.iter_mut().zip(&robot.surfaces) {
+        for (out, s) in self.surfaces.iter_mut().zip(robot.surfaces()) {
             let f = &self.slots[s.link.0].1;
             if !f.changed {
                 continue;
@@ -346,7 +346,7 @@ impl Kinematics {
                 stroke_time_s: f.stroke,
             };
         }
-        if let (Some(out), Some(h)) = (self.head.as_mut(), robot.head.as_ref()) {
+        if let (Some(out), Some(h)) = (self.head.as_mut(), robot.head()) {
             let f = &self.slots[h.link.0].1;
             if !f.changed {
                 return;

@@ -219,17 +219,18 @@ pub struct Robot {
     pub(crate) source: String,
     pub(crate) links: Vec<Link>,
     pub(crate) joints: Vec<Joint>,
-    /// Fluid the robot swims in.
-    pub fluid: Fluid,
-    /// Body data.
-    pub body: BodyData,
-    /// Added mass.
-    pub added_mass: AddedMass,
-    /// The head, if the robot has one.
-    pub head: Option<Head>,
-    /// Lifting surfaces (fins).
-    pub surfaces: Vec<Surface>,
+    fluid: Fluid,
+    body: BodyData,
+    added_mass: AddedMass,
+    head: Option<Head>,
+    surfaces: Vec<Surface>,
+    /// Identity of this description: unique per load, shared by clones (which cannot
+    /// differ, as nothing of a robot changes after loading).
+    id: u64,
 }
+
+/// The next [`Robot::id`].
+static NEXT_ROBOT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 fn invalid(path: &Path, key: impl Into<String>, value: f64, reason: &str) -> RobotError {
     RobotError::InvalidValue {
@@ -463,6 +464,7 @@ impl Robot {
             added_mass,
             head,
             surfaces,
+            id: NEXT_ROBOT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         };
         // The body frame must sit at the composite centre of mass (DESIGN.md): the
         // dynamics take moments about the origin.
@@ -485,6 +487,53 @@ impl Robot {
             });
         }
         Ok(robot)
+    }
+
+    /// The fluid the robot swims in.
+    #[must_use]
+    pub fn fluid(&self) -> &Fluid {
+        &self.fluid
+    }
+
+    /// The body's dimensions, wetted area and centre of buoyancy.
+    #[must_use]
+    pub fn body(&self) -> &BodyData {
+        &self.body
+    }
+
+    /// The added mass of the body, body axes at the origin.
+    #[must_use]
+    pub fn added_mass(&self) -> &AddedMass {
+        &self.added_mass
+    }
+
+    /// The head, if the robot has one.
+    #[must_use]
+    pub fn head(&self) -> Option<&Head> {
+        self.head.as_ref()
+    }
+
+    /// The lifting surfaces (fins), in the hydro file's order.
+    #[must_use]
+    pub fn surfaces(&self) -> &[Surface] {
+        &self.surfaces
+    }
+
+    /// This description's identity: unique per load, the same for clones. A force model
+    /// that folds a robot's constants once (`QuasiSteady::prepare`) recognises the robot
+    /// by it, so that nothing prepared is used for another robot.
+    #[must_use]
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// The same robot with another added mass (a new identity: a model prepared for the
+    /// original is not used for it).
+    #[must_use]
+    pub fn with_added_mass(mut self, added_mass: AddedMass) -> Robot {
+        self.added_mass = added_mass;
+        self.id = NEXT_ROBOT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self
     }
 
     /// The URDF robot name.

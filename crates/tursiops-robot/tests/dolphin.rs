@@ -45,11 +45,11 @@ fn seven_joints_with_the_head_yaw_limit() {
 #[test]
 fn fin_areas_are_the_papers() {
     let r = dolphin();
-    let areas: Vec<f64> = r.surfaces.iter().map(|s| s.area_m2).collect();
+    let areas: Vec<f64> = r.surfaces().iter().map(|s| s.area_m2).collect();
     assert_eq!(areas, vec![0.083, 0.020, 0.020]);
-    assert_eq!(r.head.as_ref().unwrap().area_m2, 0.171);
+    assert_eq!(r.head().unwrap().area_m2, 0.171);
     assert_eq!(
-        r.added_mass.diagonal,
+        r.added_mass().diagonal,
         [1.459, 20.728, 20.728, 0.001, 0.850, 0.850]
     );
 }

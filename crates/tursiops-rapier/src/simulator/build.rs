@@ -283,7 +283,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
             })
             .collect();
         let mut added = Matrix6::zeros();
-        for (i, a) in robot.added_mass.diagonal.iter().enumerate() {
+        for (i, a) in robot.added_mass().diagonal.iter().enumerate() {
             added[(i, i)] = *a;
         }
         let kinematics = Kinematics::new(robot);
