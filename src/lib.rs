@@ -1,8 +1,8 @@
 //! # tursiops
 //!
 //! Fin hydrodynamics and turning manoeuvres of bionic underwater robots. This facade
-//! crate re-exports the workspace crates and adds [`Simulation`]: robot + force model +
-//! gait + integrator -> trajectory + turning metrics.
+//! re-exports the workspace's crates and adds [`Simulation`]: robot + force model + gait +
+//! integrator -> trajectory + turning metrics.
 //!
 //! ```
 //! use tursiops::{GaitParams, Pattern, Simulation};
@@ -13,6 +13,71 @@
 //! assert!(result.metrics.yaw_rate_rad_s > 0.0); // head to the left: a left turn
 //! # Ok::<(), tursiops::Error>(())
 //! ```
+//!
+//! ## The crates
+//!
+//! | module | crate | what it holds |
+//! | --- | --- | --- |
+//! | [`robot`] | `tursiops-robot` | [`Robot`]: URDF + hydro annotations, fin kinematics, inertia |
+//! | [`hydro`] | `tursiops-hydro` | [`ForceModel`], the quasi-steady, resistive and Lighthill theories, [`hydro::Composite`], model files ([`ModelSpec`]) |
+//! | [`dynamics`] | `tursiops-dynamics` | Kirchhoff equations with added mass, [`IntegratorKind`] |
+//! | [`gait`] | `tursiops-gait` | [`PatternGait`] (the paper's patterns), [`gait::SinusoidalGait`], gait files |
+//! | [`metrics`] | `tursiops-metrics` | [`metrics::turning_metrics`] of any planar path |
+//! | `rapier` | `tursiops-rapier` | the rapier3d multibody backend, with the `rapier` feature |
+//!
+//! Validation against reported results and calibration are in the `tursiops-calibrate`
+//! crate, which uses this one.
+//!
+//! ## Guide
+//!
+//! **Your own force model.** Implement [`ForceModel`] (the wrench about the body origin,
+//! body frame, from the body's velocity and each fin's kinematics), add it to a model file's
+//! components with [`hydro::Composite`], and hand it to [`Simulation::model`]:
+//!
+//! ```
+//! use tursiops::hydro::{Composite, ForceInput, ForceModel, ModelSpec, Wrench};
+//! use tursiops::{Simulation, Vec3};
+//!
+//! struct YawDamper(f64);
+//! impl ForceModel for YawDamper {
+//!     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+//!         let r = input.body.angular_velocity_rad_s.z;
+//!         Wrench { force: Vec3::zeros(), torque: Vec3::new(0.0, 0.0, -self.0 * r) }
+//!     }
+//!     fn name(&self) -> &str { "yaw-damper" }
+//! }
+//! let sim = Simulation::dolphin()?;
+//! let paper = ModelSpec::paper()?.build(sim.robot())?;
+//! let model = Composite::new("paper + damper", vec![Box::new(paper), Box::new(YawDamper(0.5))]);
+//! let result = sim.model(Box::new(model)).duration_s(10.0).run()?;
+//! assert!(result.metrics.speed_m_s.is_finite());
+//! # Ok::<(), tursiops::Error>(())
+//! ```
+//!
+//! **Your own robot.** Write a URDF and a `*.hydro.toml` beside it (fin areas, chords,
+//! aspect ratios, added mass, fluid; see `robots/dolphin.hydro.toml`), then
+//! `Robot::load("my_robot.hydro.toml")` and `Simulation::new(robot, model)`. Errors name
+//! the file, key and value.
+//!
+//! **Your own gait.** The paper's patterns are [`GaitParams`]; any joint motion is a
+//! [`robot::JointTrajectory`], for example a [`gait::SinusoidalGait`], given to
+//! [`Simulation::custom_gait`]:
+//!
+//! ```
+//! use tursiops::gait::SinusoidalGait;
+//! use tursiops::Simulation;
+//! let sim = Simulation::dolphin()?;
+//! let gait = SinusoidalGait::builder(sim.robot())
+//!     .joint("caudal", 0.25, 1.2, 0.0, 0.0)?
+//!     .build()?;
+//! let result = sim.custom_gait(Box::new(gait)).duration_s(20.0).run()?;
+//! assert!(result.metrics.surge_m_s > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! **The metrics alone.** [`metrics::turning_metrics`] takes any planar path (time, x, y,
+//! optionally the heading): steady state, yaw rate over whole cycles, a circle fit. It
+//! depends on nothing else here.
 
 mod error;
 mod simulation;

@@ -84,6 +84,22 @@ pub struct SimulationResult {
 
 /// A simulation: robot + force model + gait + integrator. Build it with the consuming
 /// setters, then [`run`](Simulation::run).
+///
+/// ```
+/// use tursiops::{GaitParams, IntegratorKind, Pattern, Simulation};
+/// let sim = Simulation::dolphin()? // the paper's dolphin, default model, planar
+///     .gait(GaitParams {
+///         pattern: Pattern::Flapping,
+///         pectoral_frequency_hz: 1.5,
+///         ..GaitParams::default()
+///     })
+///     .integrator(IntegratorKind::Dopri5 { rtol: 1e-8, atol: 1e-10 })
+///     .duration_s(40.0);
+/// let result = sim.run()?;
+/// assert!(result.metrics.surge_m_s > 0.0); // it swims forward
+/// assert!(result.trajectory.len() > 0);
+/// # Ok::<(), tursiops::Error>(())
+/// ```
 pub struct Simulation {
     robot: Robot,
     model: Box<dyn ForceModel>,

@@ -56,7 +56,7 @@ pub struct Setup {
     pub method: Method,
 }
 
-/// How [`calibrate`] minimises.
+/// How [`calibrate`](crate::calibrate()) minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Method {
     /// Bounded Levenberg-Marquardt on a forward-difference Jacobian (default).

@@ -102,6 +102,14 @@ pub(crate) fn finish<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
 }
 
 /// The integrators selectable by name (CLI `--integrator`).
+///
+/// ```
+/// use tursiops_dynamics::IntegratorKind;
+/// let fixed = IntegratorKind::default(); // classical RK4 at the simulation's dt
+/// assert_eq!(fixed, IntegratorKind::Rk4);
+/// let adaptive = IntegratorKind::Dopri5 { rtol: 1e-8, atol: 1e-10 }; // error-controlled
+/// assert_ne!(adaptive, fixed);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum IntegratorKind {
     /// [`Rk4`].

@@ -10,7 +10,23 @@ use crate::pattern::{Direction, Pattern};
 use crate::waveform::*;
 use drive::Drive;
 
-/// A gait of the paper's patterns on a concrete robot, with joint handles resolved.
+/// A gait of the paper's patterns on a concrete robot, with joint handles resolved; it is
+/// the robot's [`JointTrajectory`].
+///
+/// ```
+/// use tursiops_gait::{Direction, GaitParams, Pattern, PatternGait};
+/// use tursiops_robot::{JointTrajectory, Robot};
+/// let robot = Robot::dolphin()?;
+/// let params = GaitParams {
+///     pattern: Pattern::HeadAndFins,
+///     direction: Direction::Right,
+///     head_offset_rad: 20f64.to_radians(),
+///     ..GaitParams::default()
+/// };
+/// let gait = PatternGait::new(&robot, params)?; // checked against the joint limits
+/// assert!(gait.period_s() > 0.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct PatternGait {
     params: GaitParams,

@@ -8,7 +8,7 @@ use crate::error::GaitError;
 use crate::pattern::{Direction, Pattern};
 use crate::spec::GaitSpec;
 
-/// Parameters of a [`PatternGait`]. Angles in rad, frequencies in Hz, times in s.
+/// Parameters of a [`PatternGait`](crate::PatternGait). Angles in rad, frequencies in Hz, times in s.
 ///
 /// The defaults are the gait the default force model was calibrated with (its
 /// `[gait_defaults]`; the paper does not give the amplitudes, see `docs/CALIBRATION.md`).
@@ -106,7 +106,7 @@ impl Default for GaitParams {
     }
 }
 
-/// Names of the joints a [`PatternGait`] drives; a robot without some of them can still
+/// Names of the joints a [`PatternGait`](crate::PatternGait) drives; a robot without some of them can still
 /// run the patterns that do not need them.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct JointNames {

@@ -124,6 +124,26 @@ impl<'a> ForceInput<'a> {
 ///
 /// Implementations must be pure functions of the input, allocation-free in
 /// [`wrench`](ForceModel::wrench), and finite for every finite input.
+///
+/// ```
+/// use tursiops_hydro::{ForceInput, ForceModel, Wrench};
+/// use tursiops_robot::Vec3;
+///
+/// /// Linear yaw damping `M_z = -c r`, N m s.
+/// struct YawDamper(f64);
+///
+/// impl ForceModel for YawDamper {
+///     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+///         let r = input.body.angular_velocity_rad_s.z;
+///         Wrench { force: Vec3::zeros(), torque: Vec3::new(0.0, 0.0, -self.0 * r) }
+///     }
+///     fn name(&self) -> &str {
+///         "yaw-damper"
+///     }
+/// }
+/// let model: Box<dyn ForceModel> = Box::new(YawDamper(0.5));
+/// assert_eq!(model.name(), "yaw-damper");
+/// ```
 pub trait ForceModel: Send + Sync {
     /// The total wrench.
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench;
@@ -219,7 +239,20 @@ impl From<Box<dyn ForceModel>> for Part {
     }
 }
 
-/// The sum of several models: how theories and extra terms compose.
+/// The sum of several models: how theories and extra terms compose. Its breakdown
+/// reports every part's components.
+///
+/// ```
+/// use tursiops_hydro::{Composite, ForceModel, ModelSpec};
+/// use tursiops_robot::Robot;
+/// let robot = Robot::dolphin()?;
+/// let paper = ModelSpec::paper()?.build(&robot)?;
+/// let resistive = ModelSpec::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/resistive.toml"))?
+///     .build(&robot)?;
+/// let both = Composite::new("paper + resistive", vec![Box::new(paper), Box::new(resistive)]);
+/// assert_eq!(both.name(), "paper + resistive");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub struct Composite {
     name: String,
     parts: Vec<Part>,

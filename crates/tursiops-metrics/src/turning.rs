@@ -127,6 +127,18 @@ fn interp(t: &[f64], v: &[f64], at: f64) -> f64 {
 }
 
 /// Computes the turning metrics of `path` (see the crate documentation).
+///
+/// ```
+/// use tursiops_metrics::{MetricsOptions, Path2, turning_metrics};
+/// // A circle of radius 0.8 m at 0.25 rad/s, sampled at 10 Hz for 120 s.
+/// let t: Vec<f64> = (0..1200).map(|i| i as f64 * 0.1).collect();
+/// let x: Vec<f64> = t.iter().map(|t| 0.8 * (0.25 * t).sin()).collect();
+/// let y: Vec<f64> = t.iter().map(|t| 0.8 * (1.0 - (0.25 * t).cos())).collect();
+/// let path = Path2 { t: &t, x: &x, y: &y, yaw: None };
+/// let m = turning_metrics(&path, &MetricsOptions::new(1.0, 1.011))?;
+/// assert!((m.radius_m - 0.8).abs() < 1e-3 && (m.yaw_rate_rad_s - 0.25).abs() < 1e-3);
+/// # Ok::<(), tursiops_metrics::MetricsError>(())
+/// ```
 pub fn turning_metrics(
     path: &Path2<'_>,
     opts: &MetricsOptions,

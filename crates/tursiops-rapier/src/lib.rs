@@ -7,8 +7,8 @@
 //! that it lands on the gait's angle. The fins' and the head's inertia therefore react on
 //! the body, which the native integrators (one rigid body with the rest-pose composite
 //! inertia, as in the paper) leave out. Links on fixed joints, or on joints the gait
-//! holds still ([`JointTrajectory::constant_angle`], or from a later time on,
-//! [`JointTrajectory::held_from`]), are merged into their parent's rigid body (from that
+//! holds still ([`JointTrajectory::constant_angle`](tursiops_robot::JointTrajectory::constant_angle), or from a later time on,
+//! [`JointTrajectory::held_from`](tursiops_robot::JointTrajectory::held_from)), are merged into their parent's rigid body (from that
 //! time on): a smaller multibody, the same motion.
 //!
 //! Rapier knows nothing of the fluid. This adapter adds it in two parts (details and the

@@ -212,7 +212,20 @@ impl RigidBody {
     }
 }
 
-/// A validated robot description.
+/// A validated robot description: links, joints and limits from a URDF, fins, head, added
+/// mass and fluid from its hydro annotations, resolved to typed handles once. Nothing of
+/// it changes after loading.
+///
+/// ```
+/// use tursiops_robot::{Robot, SurfaceRole};
+/// let robot = Robot::dolphin()?; // or Robot::load("robots/fish.hydro.toml")
+/// let caudal = robot.joint_id("caudal")?;
+/// assert!(robot.joints()[caudal.0].limits_rad().is_some());
+/// let pectorals = robot.surfaces().iter().filter(|s| s.role == SurfaceRole::Pectoral).count();
+/// assert_eq!(pectorals, 2);
+/// assert!((robot.fluid().density_kg_m3 - 1000.0).abs() < 1e-12);
+/// # Ok::<(), tursiops_robot::RobotError>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Robot {
     pub(crate) name: String,
