@@ -1,0 +1,464 @@
+//! Loading a robot: the URDF and its hydro annotations, parsed, validated together and
+//! resolved to typed handles.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::error::RobotError;
+use crate::spec::{HydroFile, RoleSpec, SideSpec};
+use crate::{Mat3, Vec3};
+
+use super::{
+    AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, NEXT_ROBOT_ID,
+    Robot, Side, Surface, SurfaceRole,
+};
+
+fn invalid(path: &Path, key: impl Into<String>, value: f64, reason: &str) -> RobotError {
+    RobotError::InvalidValue {
+        path: path.to_path_buf(),
+        key: key.into(),
+        value: format!("{value}"),
+        reason: reason.to_string(),
+    }
+}
+
+fn positive(path: &Path, key: &str, v: f64) -> Result<f64, RobotError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(invalid(path, key, v, "must be finite and positive"))
+    }
+}
+
+fn non_negative(path: &Path, key: &str, v: f64) -> Result<f64, RobotError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(invalid(path, key, v, "must be finite and not negative"))
+    }
+}
+
+fn finite3(path: &Path, key: &str, v: [f64; 3]) -> Result<Vec3, RobotError> {
+    for (i, x) in v.iter().enumerate() {
+        if !x.is_finite() {
+            return Err(invalid(path, format!("{key}[{i}]"), *x, "must be finite"));
+        }
+    }
+    Ok(Vec3::from(v))
+}
+
+fn unit3(path: &Path, key: &str, v: [f64; 3]) -> Result<Vec3, RobotError> {
+    let v = finite3(path, key, v)?;
+    let n = v.norm();
+    if n < 1e-9 {
+        return Err(invalid(path, key, n, "must be a non-zero direction"));
+    }
+    Ok(v / n)
+}
+
+fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [r, pi, y] = p.rpy.0;
+    let [x, yy, z] = p.xyz.0;
+    Isometry3::from_parts(
+        Translation3::new(x, yy, z),
+        UnitQuaternion::from_euler_angles(r, pi, y),
+    )
+}
+
+impl Robot {
+    /// The robotic dolphin of the source paper, from the compiled-in description
+    /// (`robots/dolphin.urdf` and `robots/dolphin.hydro.toml`).
+    pub fn dolphin() -> Result<Robot, RobotError> {
+        Robot::from_strs(
+            crate::DOLPHIN_URDF,
+            Path::new("robots/dolphin.urdf"),
+            crate::DOLPHIN_HYDRO,
+            Path::new("robots/dolphin.hydro.toml"),
+            "embedded dolphin",
+        )
+    }
+
+    /// Loads a robot from its hydro annotation file, which names its URDF with the key
+    /// `urdf` (relative to the hydro file). A path ending in `.urdf` is also accepted: its
+    /// annotations are then read from the sibling `NAME.hydro.toml`.
+    pub fn load(path: impl AsRef<Path>) -> Result<Robot, RobotError> {
+        let path = path.as_ref();
+        let read = |p: &Path| {
+            std::fs::read_to_string(p).map_err(|e| RobotError::Io {
+                path: p.to_path_buf(),
+                message: e.to_string(),
+            })
+        };
+        let (urdf_path, hydro_path) = if path.extension().is_some_and(|e| e == "urdf") {
+            let stem = path.file_stem().map(|s| s.to_string_lossy().to_string());
+            let hydro = path.with_file_name(format!("{}.hydro.toml", stem.unwrap_or_default()));
+            (path.to_path_buf(), hydro)
+        } else {
+            let text = read(path)?;
+            let file: HydroFile = toml::from_str(&text).map_err(|e| RobotError::Toml {
+                path: path.to_path_buf(),
+                message: e.to_string().replace('\n', " ").trim().to_string(),
+            })?;
+            let urdf = file.urdf.ok_or_else(|| RobotError::Toml {
+                path: path.to_path_buf(),
+                message: "missing key `urdf` (the URDF file, relative to this one)".into(),
+            })?;
+            let base = path.parent().unwrap_or(Path::new("."));
+            (base.join(urdf), path.to_path_buf())
+        };
+        let urdf_text = read(&urdf_path)?;
+        let hydro_text = read(&hydro_path)?;
+        Robot::from_strs(
+            &urdf_text,
+            &urdf_path,
+            &hydro_text,
+            &hydro_path,
+            &hydro_path.display().to_string(),
+        )
+    }
+
+    /// Builds a robot from the texts of its URDF and hydro file; the paths only label errors.
+    pub fn from_strs(
+        urdf: &str,
+        urdf_path: &Path,
+        hydro: &str,
+        hydro_path: &Path,
+        source: &str,
+    ) -> Result<Robot, RobotError> {
+        let urdf_robot = urdf_rs::read_from_string(urdf).map_err(|e| RobotError::Urdf {
+            path: urdf_path.to_path_buf(),
+            message: e.to_string().replace('\n', " ").trim().to_string(),
+        })?;
+        let file: HydroFile = toml::from_str(hydro).map_err(|e| RobotError::Toml {
+            path: hydro_path.to_path_buf(),
+            message: e.to_string().replace('\n', " ").trim().to_string(),
+        })?;
+        let (links, joints) = build_tree(&urdf_robot, urdf_path)?;
+        let index: HashMap<&str, LinkId> = links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.name.as_str(), LinkId(i)))
+            .collect();
+        let hp = hydro_path;
+        let urdf_name = urdf_path.display().to_string();
+        let find = |key: &str, name: &str| {
+            index
+                .get(name)
+                .copied()
+                .ok_or_else(|| RobotError::MissingLink {
+                    path: hp.to_path_buf(),
+                    key: key.to_string(),
+                    link: name.to_string(),
+                    urdf: urdf_name.clone(),
+                })
+        };
+        let body_link = find("body.link", &file.body.link)?;
+        if body_link != LinkId(0) {
+            return Err(RobotError::Structure {
+                path: hp.to_path_buf(),
+                message: format!(
+                    "body.link `{}` is not the root of the URDF tree (the root is `{}`)",
+                    file.body.link, links[0].name
+                ),
+            });
+        }
+        let f = &file.fluid;
+        let fluid = Fluid {
+            density_kg_m3: positive(hp, "fluid.density_kg_m3", f.density_kg_m3)?,
+            kinematic_viscosity_m2_s: positive(
+                hp,
+                "fluid.kinematic_viscosity_m2_s",
+                f.kinematic_viscosity_m2_s,
+            )?,
+            gravity_m_s2: non_negative(hp, "fluid.gravity_m_s2", f.gravity_m_s2)?,
+        };
+        let b = &file.body;
+        let body = BodyData {
+            length_m: positive(hp, "body.length_m", b.length_m)?,
+            width_m: positive(hp, "body.width_m", b.width_m)?,
+            height_m: positive(hp, "body.height_m", b.height_m)?,
+            wetted_area_m2: positive(hp, "body.wetted_area_m2", b.wetted_area_m2)?,
+            buoyancy_volume_m3: non_negative(hp, "body.buoyancy_volume_m3", b.buoyancy_volume_m3)?,
+            centre_of_buoyancy_m: finite3(hp, "body.centre_of_buoyancy_m", b.centre_of_buoyancy_m)?,
+        };
+        let a = &file.added_mass;
+        let added_mass = AddedMass {
+            diagonal: [
+                non_negative(hp, "added_mass.surge_kg", a.surge_kg)?,
+                non_negative(hp, "added_mass.sway_kg", a.sway_kg)?,
+                non_negative(hp, "added_mass.heave_kg", a.heave_kg)?,
+                non_negative(hp, "added_mass.roll_kg_m2", a.roll_kg_m2)?,
+                non_negative(hp, "added_mass.pitch_kg_m2", a.pitch_kg_m2)?,
+                non_negative(hp, "added_mass.yaw_kg_m2", a.yaw_kg_m2)?,
+            ],
+        };
+        let head = match &file.head {
+            None => None,
+            Some(h) => Some(Head {
+                link: find("head.link", &h.link)?,
+                area_m2: positive(hp, "head.area_m2", h.area_m2)?,
+                reynolds_length_m: positive(hp, "head.reynolds_length_m", h.reynolds_length_m)?,
+                centroid_m: finite3(hp, "head.centroid_m", h.centroid_m)?,
+            }),
+        };
+        let mut surfaces = Vec::with_capacity(file.surface.len());
+        for (i, s) in file.surface.iter().enumerate() {
+            let k = |name: &str| format!("surface[{i}].{name}");
+            let normal = unit3(hp, &k("normal"), s.normal)?;
+            let span = unit3(hp, &k("span_axis"), s.span_axis)?;
+            if normal.dot(&span).abs() > 1e-6 {
+                return Err(invalid(
+                    hp,
+                    k("span_axis"),
+                    normal.dot(&span),
+                    "span_axis must be perpendicular to normal (this is their dot product)",
+                ));
+            }
+            surfaces.push(Surface {
+                link: find(&k("link"), &s.link)?,
+                role: match s.role {
+                    RoleSpec::Caudal => SurfaceRole::Caudal,
+                    RoleSpec::Pectoral => SurfaceRole::Pectoral,
+                    RoleSpec::Dorsal => SurfaceRole::Dorsal,
+                },
+                side: s.side.map(|x| match x {
+                    SideSpec::Left => Side::Left,
+                    SideSpec::Right => Side::Right,
+                }),
+                area_m2: positive(hp, &k("area_m2"), s.area_m2)?,
+                centroid_m: finite3(hp, &k("centroid_m"), s.centroid_m)?,
+                normal,
+                span_axis: span,
+                leading_edge_axis: leading_edge_axis(normal, span),
+                chord_m: positive(hp, &k("chord_m"), s.chord_m)?,
+                aspect_ratio: positive(hp, &k("aspect_ratio"), s.aspect_ratio)?,
+                reynolds_length_m: positive(hp, &k("reynolds_length_m"), s.reynolds_length_m)?,
+            });
+        }
+        let robot = Robot {
+            name: urdf_robot.name.clone(),
+            source: source.to_string(),
+            links,
+            joints,
+            fluid,
+            body,
+            added_mass,
+            head,
+            surfaces,
+            id: NEXT_ROBOT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        };
+        // The body frame must sit at the composite centre of mass (DESIGN.md): the
+        // dynamics take moments about the origin.
+        let rb = robot.rigid_body();
+        if rb.mass_kg.is_nan() || rb.mass_kg <= 0.0 {
+            return Err(invalid(
+                urdf_path,
+                "total mass",
+                rb.mass_kg,
+                "the links must have a positive total mass",
+            ));
+        }
+        if rb.com_m.norm() > 1e-3 * robot.body.length_m {
+            return Err(RobotError::Structure {
+                path: urdf_path.to_path_buf(),
+                message: format!(
+                    "the composite centre of mass in the rest pose is at [{:.6}, {:.6}, {:.6}] m; the root link frame must be at the centre of mass (within 0.1% of the body length)",
+                    rb.com_m.x, rb.com_m.y, rb.com_m.z
+                ),
+            });
+        }
+        Ok(robot)
+    }
+}
+
+fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joint>), RobotError> {
+    let structure = |message: String| RobotError::Structure {
+        path: path.to_path_buf(),
+        message,
+    };
+    if robot.links.is_empty() {
+        return Err(structure("the URDF has no links".into()));
+    }
+    let mut name_index: HashMap<&str, usize> = HashMap::new();
+    for (i, l) in robot.links.iter().enumerate() {
+        if name_index.insert(l.name.as_str(), i).is_some() {
+            return Err(structure(format!("link `{}` is defined twice", l.name)));
+        }
+    }
+    // Parent joint of every URDF link.
+    let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
+    for (ji, j) in robot.joints.iter().enumerate() {
+        let missing = |which: &str, name: &str| {
+            structure(format!(
+                "joint `{}` names {which} link `{name}`, which is not defined",
+                j.name
+            ))
+        };
+        let c = *name_index
+            .get(j.child.link.as_str())
+            .ok_or_else(|| missing("child", &j.child.link))?;
+        if !name_index.contains_key(j.parent.link.as_str()) {
+            return Err(missing("parent", &j.parent.link));
+        }
+        if parent_of[c].replace(ji).is_some() {
+            return Err(structure(format!(
+                "link `{}` has more than one parent joint",
+                j.child.link
+            )));
+        }
+    }
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&i| parent_of[i].is_none())
+        .collect();
+    if roots.len() != 1 {
+        let names: Vec<&str> = roots
+            .iter()
+            .map(|&i| robot.links[i].name.as_str())
+            .collect();
+        return Err(structure(format!(
+            "the URDF must be one tree with one root link; roots found: {names:?}"
+        )));
+    }
+    // Breadth-first order from the root.
+    let mut order = vec![roots[0]];
+    let mut k = 0;
+    while k < order.len() {
+        let p = order[k];
+        for (ji, j) in robot.joints.iter().enumerate() {
+            if name_index.get(j.parent.link.as_str()) == Some(&p) {
+                let c = name_index[j.child.link.as_str()];
+                if parent_of[c] == Some(ji) && !order.contains(&c) {
+                    order.push(c);
+                }
+            }
+        }
+        k += 1;
+    }
+    if order.len() != robot.links.len() {
+        return Err(structure("the joints form a cycle".into()));
+    }
+    let new_index: HashMap<usize, usize> = order.iter().enumerate().map(|(n, &o)| (o, n)).collect();
+    let mut links = Vec::with_capacity(order.len());
+    let mut joints = Vec::with_capacity(robot.joints.len());
+    for &o in &order {
+        let l = &robot.links[o];
+        let key = |a: &str| format!("link `{}` {a}", l.name);
+        let m = l.inertial.mass.value;
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(invalid(
+                path,
+                key("mass"),
+                m,
+                "must be finite and not negative",
+            ));
+        }
+        let i = &l.inertial.inertia;
+        let inertia = Mat3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
+        for (name, v) in [("ixx", i.ixx), ("iyy", i.iyy), ("izz", i.izz)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(invalid(
+                    path,
+                    key(name),
+                    v,
+                    "must be finite and not negative",
+                ));
+            }
+        }
+        for (name, v) in [("ixy", i.ixy), ("ixz", i.ixz), ("iyz", i.iyz)] {
+            if !v.is_finite() {
+                return Err(invalid(path, key(name), v, "must be finite"));
+            }
+        }
+        let origin = pose(&l.inertial.origin);
+        for (name, v) in l.inertial.origin.xyz.0.iter().zip(["x", "y", "z"]) {
+            if !name.is_finite() {
+                return Err(invalid(
+                    path,
+                    key(&format!("inertial origin {v}")),
+                    *name,
+                    "must be finite",
+                ));
+            }
+        }
+        let r = origin.rotation.to_rotation_matrix();
+        let inertia = r.matrix() * inertia * r.matrix().transpose();
+        // Joints are stored in link order, so this link's parent joint is the next one.
+        let parent_joint = parent_of[o].map(|_| JointId(joints.len()));
+        if let Some(ji) = parent_of[o] {
+            let j = &robot.joints[ji];
+            let jkey = |a: &str| format!("joint `{}` {a}", j.name);
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => {
+                    let (lo, hi) = (j.limit.lower, j.limit.upper);
+                    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+                        return Err(RobotError::InvalidValue {
+                            path: path.to_path_buf(),
+                            key: jkey("limit"),
+                            value: format!("[{lo}, {hi}]"),
+                            reason: "lower and upper must be finite with lower <= upper".into(),
+                        });
+                    }
+                    JointKind::Revolute {
+                        lower_rad: lo,
+                        upper_rad: hi,
+                    }
+                }
+                urdf_rs::JointType::Continuous => JointKind::Continuous,
+                urdf_rs::JointType::Fixed => JointKind::Fixed,
+                ref other => {
+                    return Err(structure(format!(
+                        "joint `{}` has type {other:?}; tursiops supports revolute, continuous and fixed joints",
+                        j.name
+                    )));
+                }
+            };
+            let axis = Vector3::from(j.axis.xyz.0);
+            if !axis.iter().all(|v| v.is_finite()) || axis.norm() < 1e-9 {
+                return Err(invalid(
+                    path,
+                    jkey("axis"),
+                    axis.norm(),
+                    "must be a finite non-zero vector",
+                ));
+            }
+            for v in j.origin.xyz.0.iter().chain(j.origin.rpy.0.iter()) {
+                if !v.is_finite() {
+                    return Err(invalid(path, jkey("origin"), *v, "must be finite"));
+                }
+            }
+            joints.push(Joint {
+                name: j.name.clone(),
+                kind,
+                parent: LinkId(new_index[&name_index[j.parent.link.as_str()]]),
+                child: LinkId(new_index[&o]),
+                origin: pose(&j.origin),
+                axis: Unit::new_normalize(axis),
+            });
+        }
+        links.push(Link {
+            name: l.name.clone(),
+            mass_kg: m,
+            com_m: origin.translation.vector,
+            inertia_kg_m2: inertia,
+            parent_joint,
+            collision: l
+                .collision
+                .iter()
+                .map(|c| (pose(&c.origin), c.geometry.clone()))
+                .collect(),
+        });
+    }
+    Ok((links, joints))
+}
+
+/// The chordwise unit vector from a fin's trailing edge to its leading edge in its link
+/// frame: perpendicular to `normal` and `span`, pointing forward (`x >= 0`), so that mirror
+/// images get mirror-image leading edges whichever way their span axes point.
+fn leading_edge_axis(normal: Vec3, span: Vec3) -> Vec3 {
+    let t = span.cross(&normal).normalize();
+    if t.x < 0.0 { -t } else { t }
+}
