@@ -135,11 +135,11 @@ pub struct ForcesArgs {
     )]
     pub state: Six,
     /// Joint angles, degrees: NAME=DEG,NAME=DEG.
-    #[arg(long, value_name = "NAME=DEG,...", allow_negative_numbers = true)]
-    pub joints: Option<String>,
+    #[arg(long, value_name = "NAME=DEG,...", value_delimiter = ',', allow_hyphen_values = true, value_parser = values::named)]
+    pub joints: Vec<(String, f64)>,
     /// Joint rates, degrees per second: NAME=DEG_S,...
-    #[arg(long, value_name = "NAME=DEG_S,...", allow_negative_numbers = true)]
-    pub rates: Option<String>,
+    #[arg(long, value_name = "NAME=DEG_S,...", value_delimiter = ',', allow_hyphen_values = true, value_parser = values::named)]
+    pub rates: Vec<(String, f64)>,
     /// Time since the joints' strokes began, s (Wagner factor, eq. 20); default: long ago.
     #[arg(long = "stroke-time", value_name = "S", allow_negative_numbers = true)]
     pub stroke_time_s: Option<f64>,

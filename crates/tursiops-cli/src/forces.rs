@@ -2,31 +2,12 @@
 
 use std::process::ExitCode;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use serde_json::json;
 use tursiops::hydro::{BodyState, ForceInput, ForceModel};
 use tursiops::robot::{JointMotion, Kinematics, Vec3};
 
 use crate::args::ForcesArgs;
-
-fn named_values(flag: &str, s: &str) -> anyhow::Result<Vec<(String, f64)>> {
-    s.split(',')
-        .map(str::trim)
-        .filter(|p| !p.is_empty())
-        .map(|p| {
-            let (name, v) = p
-                .split_once('=')
-                .with_context(|| format!("{flag} {s}: `{p}` is not NAME=VALUE"))?;
-            let v: f64 = v
-                .trim()
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite())
-                .with_context(|| format!("{flag} {s}: `{v}` is not a finite number"))?;
-            Ok((name.trim().to_string(), v))
-        })
-        .collect()
-}
 
 pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     let (robot, spec) = a.setup.load()?;
@@ -38,28 +19,26 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     }
     let mut motions = vec![JointMotion::default(); robot.joints().len()];
     for (flag, list, is_rate) in [("--joints", &a.joints, false), ("--rates", &a.rates, true)] {
-        if let Some(list) = list {
-            for (name, deg) in named_values(flag, list)? {
-                let id = robot.joint_id(&name).map_err(|_| {
-                    anyhow::anyhow!("{flag}: robot `{}` has no joint `{name}`", robot.name())
-                })?;
-                let joint = &robot.joints()[id.0];
-                let m = &mut motions[id.0];
-                if is_rate {
-                    m.rate_rad_s = deg.to_radians();
-                    m.stroke_time_s = stroke;
-                } else {
-                    if !joint.within_limits(deg.to_radians())
-                        && let Some((lo, hi)) = joint.limits_rad()
-                    {
-                        bail!(
-                            "{flag}: joint `{name}` = {deg} deg is beyond its limit [{:.3}, {:.3}] deg",
-                            lo.to_degrees(),
-                            hi.to_degrees()
-                        );
-                    }
-                    m.angle_rad = deg.to_radians();
+        for (name, deg) in list.iter().cloned() {
+            let id = robot.joint_id(&name).map_err(|_| {
+                anyhow::anyhow!("{flag}: robot `{}` has no joint `{name}`", robot.name())
+            })?;
+            let joint = &robot.joints()[id.0];
+            let m = &mut motions[id.0];
+            if is_rate {
+                m.rate_rad_s = deg.to_radians();
+                m.stroke_time_s = stroke;
+            } else {
+                if !joint.within_limits(deg.to_radians())
+                    && let Some((lo, hi)) = joint.limits_rad()
+                {
+                    bail!(
+                        "{flag}: joint `{name}` = {deg} deg is beyond its limit [{:.3}, {:.3}] deg",
+                        lo.to_degrees(),
+                        hi.to_degrees()
+                    );
                 }
+                m.angle_rad = deg.to_radians();
             }
         }
     }

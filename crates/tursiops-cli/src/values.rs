@@ -20,6 +20,21 @@ pub fn number(s: &str) -> Result<f64, String> {
         .ok_or_else(|| format!("`{t}` is not a finite number"))
 }
 
+/// `NAME=VALUE`, a joint's name and a finite number (an item of a comma list).
+pub fn named(s: &str) -> Result<(String, f64), String> {
+    if s.trim().is_empty() {
+        return Err("an empty item (two commas, or a comma at an end)".into());
+    }
+    let (name, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{}` is not NAME=VALUE", s.trim()))?;
+    let name = name.trim();
+    if name.is_empty() {
+        return Err(format!("`{}` has no joint name", s.trim()));
+    }
+    Ok((name.to_string(), number(v)?))
+}
+
 /// `n` comma-separated finite numbers; `names` spells them out in the error.
 fn numbers<const N: usize>(s: &str, names: &str) -> Result<[f64; N], String> {
     let v: Vec<f64> = s.split(',').map(number).collect::<Result<_, _>>()?;
@@ -137,5 +152,8 @@ mod tests {
         assert_eq!(tank("6,4,1.5"), Ok(TankArg::Size([6.0, 4.0, 1.5])));
         assert_eq!(model("paper"), Ok(ModelArg::Paper));
         assert!(model("").is_err() && model("no/such/file.toml").is_err());
+        assert_eq!(named("caudal=-10"), Ok(("caudal".into(), -10.0)));
+        assert!(named("caudal").is_err() && named("=3").is_err() && named("caudal=").is_err());
+        assert!(named("").is_err());
     }
 }
