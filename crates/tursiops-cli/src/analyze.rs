@@ -200,25 +200,26 @@ pub fn analyze(a: AnalyzeArgs) -> anyhow::Result<ExitCode> {
         fit_rms_m: m.fit_rms_m,
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        println!(
+        outln!(
             "trajectory {} ({} samples, cycle {:.3} s)",
             a.trajectory.display(),
             out.samples,
             period_s
         );
-        println!("  yaw rate        {:.4} rad/s", m.yaw_rate_rad_s);
+        outln!("  yaw rate        {:.4} rad/s", m.yaw_rate_rad_s);
         match out.radius_m {
-            Some(r) => println!(
+            Some(r) => outln!(
                 "  turning radius  {r:.4} m ({:.3} BL), fit RMS {:.2e} m",
-                m.radius_bl, m.fit_rms_m
+                m.radius_bl,
+                m.fit_rms_m
             ),
-            None => println!("  turning radius  inf (straight)"),
+            None => outln!("  turning radius  inf (straight)"),
         }
-        println!("  speed           {:.4} m/s", m.speed_m_s);
-        println!("  surge           {:.4} m/s", m.surge_m_s);
-        println!(
+        outln!("  speed           {:.4} m/s", m.speed_m_s);
+        outln!("  surge           {:.4} m/s", m.surge_m_s);
+        outln!(
             "  settled         {} (transient {:.1} s, {} cycles)",
             if m.settled { "yes" } else { "NO" },
             m.transient_s,

@@ -80,7 +80,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         )?;
     }
     if a.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&json!({
                 "free": cal.parameters.iter().map(|p| p.name()).collect::<Vec<_>>(), "initial": cal.initial, "values": cal.values,
@@ -92,7 +92,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             }))?
         );
     } else {
-        println!(
+        outln!(
             "fitted {} parameters to {} in {} iterations: RMS relative error {:.4}, worst {:.4}",
             cal.parameters.len(),
             a.data.display(),
@@ -100,9 +100,9 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             cal.rms,
             cal.worst
         );
-        println!("  stopped: {}", cal.stop);
+        outln!("  stopped: {}", cal.stop);
         for (k, p) in cal.parameters.iter().enumerate() {
-            println!(
+            outln!(
                 "  {:<28} {:>12.6} +- {:<12.3e} (start {:.6})",
                 p.name(),
                 cal.values[k],
@@ -110,13 +110,13 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 cal.initial[k]
             );
             for f in findings(*p, cal.values[k], cal.std_errors[k]) {
-                println!("    finding: {f}");
+                outln!("    finding: {f}");
             }
         }
         if cal.parameters.len() > 1 {
-            println!("  correlations:");
+            outln!("  correlations:");
             for (k, row) in cal.correlation.iter().enumerate() {
-                println!(
+                outln!(
                     "    {:<28} {}",
                     cal.parameters[k].name(),
                     row.iter()
@@ -126,7 +126,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 );
             }
         }
-        println!(
+        outln!(
             "  residuals: {}",
             cal.residuals
                 .iter()
@@ -135,7 +135,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 .join(" ")
         );
         for u in &cal.unidentifiable {
-            println!("  NOT IDENTIFIABLE: {u}");
+            outln!("  NOT IDENTIFIABLE: {u}");
         }
     }
     Ok(ExitCode::SUCCESS)

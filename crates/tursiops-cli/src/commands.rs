@@ -92,9 +92,9 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let rec = case.record(&result);
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&rec)?);
+        outln!("{}", serde_json::to_string_pretty(&rec)?);
     } else {
-        print_record(&rec);
+        print_record(&rec)?;
         if !rec.settled {
             eprintln!(
                 "tursiops: warning: the yaw rate did not settle; metrics are of the last half of the run"
@@ -171,23 +171,31 @@ fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
         period_s: s.period_s,
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&rec)?);
+        outln!("{}", serde_json::to_string_pretty(&rec)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "{} under {}: steady state u {:.4} m/s, v {:.4} m/s, r {:.4} rad/s (cycle-averaged, period {} s)",
-        rec.pattern, rec.model, rec.surge_m_s, rec.sway_m_s, rec.yaw_rate_rad_s, rec.period_s
+        rec.pattern,
+        rec.model,
+        rec.surge_m_s,
+        rec.sway_m_s,
+        rec.yaw_rate_rad_s,
+        rec.period_s
     );
-    println!("  eigenvalues (1/s):");
+    outln!("  eigenvalues (1/s):");
     for [re, im] in &rec.eigenvalues {
-        println!("    {re:+.5} {im:+.5}i");
+        outln!("    {re:+.5} {im:+.5}i");
     }
     let d = &rec.derivatives;
-    println!(
+    outln!(
         "  Y_v {:+.4} N s/m, Y_r {:+.4} N s, N_v {:+.4} N s, N_r {:+.4} N m s",
-        d.y_v, d.y_r, d.n_v, d.n_r
+        d.y_v,
+        d.y_r,
+        d.n_v,
+        d.n_r
     );
-    println!(
+    outln!(
         "  criterion C = Y_v N_r - N_v Y_r = {:+.5}: {}",
         rec.criterion,
         if rec.stable {
@@ -196,13 +204,17 @@ fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
             "unstable (an eigenvalue grows)"
         }
     );
-    println!("  per component (Y_v, Y_r, N_v, N_r):");
+    outln!("  per component (Y_v, Y_r, N_v, N_r):");
     for c in &rec.components {
         let d = &c.derivatives;
         if [d.y_v, d.y_r, d.n_v, d.n_r].iter().any(|x| x.abs() > 1e-9) {
-            println!(
+            outln!(
                 "    {:<22} {:+.4} {:+.4} {:+.4} {:+.4}",
-                c.name, d.y_v, d.y_r, d.n_v, d.n_r
+                c.name,
+                d.y_v,
+                d.y_r,
+                d.n_v,
+                d.n_r
             );
         }
     }
@@ -285,16 +297,16 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
     let results = run_cases(&cases, a.threads, !a.json)?;
     let records: Vec<&RunRecord> = results.iter().map(|(r, _)| r).collect();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&records)?);
+        outln!("{}", serde_json::to_string_pretty(&records)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "pattern {} ({}), model {}, swept {swept}",
         base.params.pattern,
         format!("{:?}", base.params.direction).to_lowercase(),
         base.model.name
     );
-    println!(
+    outln!(
         "{:>8} {:>9} {:>12} {:>10} {:>8} {:>9} {:>8} {:>12}",
         "freq_Hz",
         "head_deg",
@@ -306,7 +318,7 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         "transient_s"
     );
     for r in &records {
-        println!(
+        outln!(
             "{:>8.3} {:>9.2} {:>12.5} {:>10.4} {:>8.3} {:>9.4} {:>8} {:>12.1}",
             r.pectoral_frequency_hz,
             r.head_offset_deg,
@@ -334,10 +346,10 @@ fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
     let results = run_cases(&cases, a.threads, !a.json)?;
     let records: Vec<&RunRecord> = results.iter().map(|(r, _)| r).collect();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&records)?);
+        outln!("{}", serde_json::to_string_pretty(&records)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "pattern {}, pectoral {:.3} Hz, head {:.2} deg",
         base.params.pattern,
         f,
@@ -347,12 +359,17 @@ fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
             0.0
         }
     );
-    println!(
+    outln!(
         "{:<24} {:>12} {:>10} {:>9} {:>9} {:>8}",
-        "model", "yaw_rad_s", "radius_m", "radius_BL", "speed_m_s", "settled"
+        "model",
+        "yaw_rad_s",
+        "radius_m",
+        "radius_BL",
+        "speed_m_s",
+        "settled"
     );
     for r in &records {
-        println!(
+        outln!(
             "{:<24} {:>12.5} {:>10.4} {:>9.3} {:>9.4} {:>8}",
             r.model,
             r.yaw_rate_rad_s,
@@ -441,51 +458,64 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         });
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        outln!("{}", serde_json::to_string_pretty(&rows)?);
     } else {
-        println!(
+        outln!(
             "standard case: dolphin, Pattern IV, pectoral 1 Hz, head 30 deg, dt 1 ms, 60 s simulated (best of {})",
             a.repeat
         );
-        println!(
+        outln!(
             "{:<10} {:>8} {:>12} {:>16} {:>12}",
-            "integrator", "steps", "seconds", "steps_per_second", "us_per_step"
+            "integrator",
+            "steps",
+            "seconds",
+            "steps_per_second",
+            "us_per_step"
         );
         for r in &rows {
-            println!(
+            outln!(
                 "{:<10} {:>8} {:>12.4} {:>16.0} {:>12.3}",
-                r.integrator, r.steps, r.seconds, r.steps_per_second, r.us_per_step
+                r.integrator,
+                r.steps,
+                r.seconds,
+                r.steps_per_second,
+                r.us_per_step
             );
         }
     }
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_record(r: &RunRecord) {
+fn print_record(r: &RunRecord) -> std::io::Result<()> {
     let radius = r.radius_m.map_or("inf (straight)".to_string(), |v| {
         format!("{v:.4} m ({:.3} BL)", r.radius_bl.unwrap_or(f64::NAN))
     });
-    println!(
+    outln!(
         "pattern {} ({}), model {}, integrator {}",
-        r.pattern, r.direction, r.model, r.integrator
+        r.pattern,
+        r.direction,
+        r.model,
+        r.integrator
     );
-    println!("  pectoral frequency  {:.3} Hz", r.pectoral_frequency_hz);
-    println!("  head offset         {:.2} deg", r.head_offset_deg);
-    println!("  yaw rate            {:.4} rad/s", r.yaw_rate_rad_s);
-    println!("  turning radius      {radius}");
-    println!("  speed               {:.4} m/s", r.speed_m_s);
-    println!("  surge               {:.4} m/s", r.surge_m_s);
-    println!(
+    outln!("  pectoral frequency  {:.3} Hz", r.pectoral_frequency_hz);
+    outln!("  head offset         {:.2} deg", r.head_offset_deg);
+    outln!("  yaw rate            {:.4} rad/s", r.yaw_rate_rad_s);
+    outln!("  turning radius      {radius}");
+    outln!("  speed               {:.4} m/s", r.speed_m_s);
+    outln!("  surge               {:.4} m/s", r.surge_m_s);
+    outln!(
         "  settled             {} (transient {:.1} s, {} cycles of {:.3} s averaged)",
         if r.settled { "yes" } else { "NO" },
         r.transient_s,
         r.cycles,
         r.period_s
     );
-    println!(
+    outln!(
         "  kinetic energy      {:.4} J -> {:.4} J",
-        r.kinetic_energy_start_j, r.kinetic_energy_end_j
+        r.kinetic_energy_start_j,
+        r.kinetic_energy_end_j
     );
+    Ok(())
 }
 
 fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
@@ -545,62 +575,74 @@ fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
         },
     });
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!("robot {} ({})", robot.name(), robot.source());
-    println!(
+    outln!("robot {} ({})", robot.name(), robot.source());
+    outln!(
         "  mass              {:.3} kg (composite of {} links)",
         rb.mass_kg,
         links.len()
     );
-    println!(
+    outln!(
         "  centre of mass    [{:.2e}, {:.2e}, {:.2e}] m",
-        rb.com_m.x, rb.com_m.y, rb.com_m.z
+        rb.com_m.x,
+        rb.com_m.y,
+        rb.com_m.z
     );
-    println!(
+    outln!(
         "  inertia (diag)    Ixx {:.3}  Iyy {:.3}  Izz {:.3} kg m^2",
         i[(0, 0)],
         i[(1, 1)],
         i[(2, 2)]
     );
-    println!(
+    outln!(
         "  added mass        surge {:.3} sway {:.3} heave {:.3} kg; roll {:.3} pitch {:.3} yaw {:.3} kg m^2",
-        am[0], am[1], am[2], am[3], am[4], am[5]
+        am[0],
+        am[1],
+        am[2],
+        am[3],
+        am[4],
+        am[5]
     );
-    println!(
+    outln!(
         "  length            {:.3} m, wetted area {:.3} m^2",
         robot.body().length_m,
         robot.body().wetted_area_m2
     );
-    println!(
+    outln!(
         "  volume (geometry) {:.5} m^3 (buoyancy volume {:.5} m^3)",
         geo.volume_m3,
         robot.body().buoyancy_volume_m3
     );
-    println!("  joints:");
+    outln!("  joints:");
     for j in robot.joints() {
         match j.limits_rad() {
-            Some((lo, hi)) => println!(
+            Some((lo, hi)) => outln!(
                 "    {:<22} [{:>7.2}, {:>6.2}] deg",
                 j.name,
                 lo.to_degrees(),
                 hi.to_degrees()
             ),
-            None => println!("    {:<22} (no limits)", j.name),
+            None => outln!("    {:<22} (no limits)", j.name),
         }
     }
-    println!("  fins:");
+    outln!("  fins:");
     for s in robot.surfaces() {
-        println!(
+        outln!(
             "    {:<22} {:?} area {:.3} m^2, chord {:.3} m, AR {:.2}",
-            links[s.link.0].name, s.role, s.area_m2, s.chord_m, s.aspect_ratio
+            links[s.link.0].name,
+            s.role,
+            s.area_m2,
+            s.chord_m,
+            s.aspect_ratio
         );
     }
     if let Some(h) = robot.head() {
-        println!(
+        outln!(
             "    {:<22} head area {:.3} m^2",
-            links[h.link.0].name, h.area_m2
+            links[h.link.0].name,
+            h.area_m2
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -65,24 +65,42 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
             "torque_n_m": [total.torque.x, total.torque.y, total.torque.z],
             "components": comp,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "model {} at u,v,w = {:.3},{:.3},{:.3} m/s, p,q,r = {:.3},{:.3},{:.3} rad/s (body frame)",
-        spec.name, s[0], s[1], s[2], s[3], s[4], s[5]
+        spec.name,
+        s[0],
+        s[1],
+        s[2],
+        s[3],
+        s[4],
+        s[5]
     );
-    println!(
+    outln!(
         "{:<26} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
-        "component", "Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm"
+        "component",
+        "Fx_N",
+        "Fy_N",
+        "Fz_N",
+        "Mx_Nm",
+        "My_Nm",
+        "Mz_Nm"
     );
     for (n, w) in parts
         .iter()
         .chain(std::iter::once(&("total".to_string(), total)))
     {
-        println!(
+        outln!(
             "{:<26} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4}",
-            n, w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z
+            n,
+            w.force.x,
+            w.force.y,
+            w.force.z,
+            w.torque.x,
+            w.torque.y,
+            w.torque.z
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -1,5 +1,19 @@
 //! The `tursiops` command-line tool. See `tursiops --help` and the README.
 
+/// `println!` that returns the write's error instead of panicking: a closed reader
+/// (`tursiops simulate --json | head -c0`) ends the command, and `main` exits quietly with
+/// status 0 on the broken pipe, as command-line tools do.
+macro_rules! outln {
+    () => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout())?;
+    }};
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)?;
+    }};
+}
+
 mod analyze;
 mod args;
 mod calibrate;
@@ -48,6 +62,15 @@ fn main() -> ExitCode {
     };
     match commands::run(cli) {
         Ok(code) => code,
+        // The reader went away (`| head`): nothing more to say, and not a failure.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             let msg = format!("{e:#}").replace('\n', " ");
             eprintln!("tursiops: error: {msg}");

@@ -78,7 +78,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
                 })
             })
             .collect();
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(
                 &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst, "pattern_i_faster_and_tighter_than_ii": i_beats_ii,
@@ -98,7 +98,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             )?
         );
     } else {
-        println!(
+        outln!(
             "model {} against {}",
             spec.name,
             a.reference
@@ -107,7 +107,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
                     .display()
                     .to_string())
         );
-        println!(
+        outln!(
             "{:<6} {:<10} {:>10} {:>10} {:>8}   {:>10} {:>10} {:>8}   trend",
             "series",
             "quantity",
@@ -120,7 +120,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         );
         for c in &checks {
             let e = c.relative_errors();
-            println!(
+            outln!(
                 "{:<6} {:<10} {:>10.4} {:>10.4} {:>+8.3}   {:>10.4} {:>10.4} {:>+8.3}   {}",
                 c.name,
                 "yaw rate",
@@ -132,7 +132,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
                 e[1],
                 if c.trend_holds { "holds" } else { "BROKEN" }
             );
-            println!(
+            outln!(
                 "{:<6} {:<10} {:>10.4} {:>10.4} {:>+8.3}   {:>10.4} {:>10.4} {:>+8.3}",
                 "",
                 "radius",
@@ -144,18 +144,19 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
                 e[3]
             );
         }
-        println!("(min columns, then max columns; yaw rate in rad/s, radius in m)");
-        println!(
+        outln!("(min columns, then max columns; yaw rate in rad/s, radius in m)");
+        outln!(
             "RMS relative error {:.3}, worst {:.3} over {n} numbers",
-            rms, worst
+            rms,
+            worst
         );
         if let Some(b) = i_beats_ii {
-            println!(
+            outln!(
                 "Pattern I faster and tighter than Pattern II at every frequency: {}",
                 if b { "yes" } else { "NO" }
             );
         }
-        println!(
+        outln!(
             "straight swimming kicked at {KICK_RAD_S} rad/s ends at {:.4} rad/s{}: {}",
             kicked.yaw_rate_rad_s,
             if kicked.settled { "" } else { " (not settled)" },
@@ -165,10 +166,10 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
                 "directionally stable"
             }
         );
-        println!("continuity (neighbouring yaw rates within 10% of their mean, same sign):");
+        outln!("continuity (neighbouring yaw rates within 10% of their mean, same sign):");
         for c in &continuity {
             let list: Vec<String> = c.yaw_rates.iter().map(|w| format!("{w:.3}")).collect();
-            println!(
+            outln!(
                 "  {:<24} {} {:>3}..{:<3}: {} (worst step {:.1}%): {}",
                 c.name,
                 c.setting,
@@ -180,7 +181,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             );
         }
         let yn = |b: bool| if b { "yes" } else { "NO" };
-        println!(
+        outln!(
             "Pattern IV (head 30 deg, 1 Hz) {:.4} rad/s, {:.3} m; III (30 deg) {:.4} rad/s, {:.3} m; I (1 Hz) {:.4} rad/s, {:.3} m",
             iv.iv.yaw_rate_rad_s,
             iv.iv.radius_m,
@@ -189,7 +190,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             iv.i.yaw_rate_rad_s,
             iv.i.radius_m
         );
-        println!(
+        outln!(
             "  the paper's statements: IV faster than III and I: {}; on a smaller circle: {}; \
              the head moves the radius more than the frequency (IV-a vs IV-b): {}; \
              the frequency moves the yaw rate more: {}",

@@ -515,3 +515,36 @@ fn runs_are_bitwise_reproducible_and_outputs_atomic() {
     assert_eq!(names.len(), 2, "{names:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A reader that closes its end (`tursiops ... | head -c0`) ends the command quietly with
+/// status 0, as command-line tools do: no panic, nothing on stderr.
+#[test]
+fn a_closed_reader_ends_the_command_quietly() {
+    use std::process::Stdio;
+    for args in [
+        &["simulate", "--duration", "5", "--json"][..],
+        &[
+            "sweep",
+            "--pattern",
+            "III",
+            "--head-deg",
+            "10,20",
+            "--duration",
+            "5",
+        ][..],
+        &["forces"][..],
+        &["robot", "--json"][..],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_tursiops"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("it ends");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

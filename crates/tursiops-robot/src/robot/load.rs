@@ -321,17 +321,26 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
             "the URDF must be one tree with one root link; roots found: {names:?}"
         )));
     }
-    // Breadth-first order from the root.
+    // The child links of every link, in the joints' order: one pass over the joints.
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for j in &robot.joints {
+        if let (Some(&p), Some(&c)) = (
+            name_index.get(j.parent.link.as_str()),
+            name_index.get(j.child.link.as_str()),
+        ) {
+            children[p].push(c);
+        }
+    }
+    // Breadth-first order from the root, each link once (linear in links and joints).
     let mut order = vec![roots[0]];
+    let mut seen = vec![false; robot.links.len()];
+    seen[roots[0]] = true;
     let mut k = 0;
     while k < order.len() {
-        let p = order[k];
-        for (ji, j) in robot.joints.iter().enumerate() {
-            if name_index.get(j.parent.link.as_str()) == Some(&p) {
-                let c = name_index[j.child.link.as_str()];
-                if parent_of[c] == Some(ji) && !order.contains(&c) {
-                    order.push(c);
-                }
+        for &c in &children[order[k]] {
+            if !seen[c] {
+                seen[c] = true;
+                order.push(c);
             }
         }
         k += 1;
