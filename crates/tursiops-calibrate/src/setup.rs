@@ -178,14 +178,7 @@ impl Setup {
     /// The gait of a case: the model's gait defaults, then the case's settings.
     pub fn gait(&self, pattern: Pattern, freq_hz: f64, head_deg: f64) -> Result<GaitParams, Error> {
         let mut params = match self.model.get("gait_defaults").and_then(|g| g.as_table()) {
-            Some(g) => {
-                let text = toml::to_string(g).map_err(|e| Error::InvalidValue {
-                    key: "gait_defaults".into(),
-                    value: "(table)".into(),
-                    reason: e.to_string(),
-                })?;
-                GaitSpec::from_toml(&text, &self.model_path)?.params
-            }
+            Some(g) => GaitSpec::from_table(g, &self.model_path, GaitParams::default())?.params,
             None => GaitParams::default(),
         };
         params.pattern = pattern;

@@ -79,8 +79,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     // file, then flags.
     let mut base = GaitParams::default();
     if let Some(g) = &model.gait_defaults {
-        let text = toml::to_string(g)?;
-        base = GaitSpec::from_toml(&text, model.path())?.params;
+        base = GaitSpec::from_table(g, model.path(), base)?.params;
     }
     let (mut params, joints) = match &a.gait {
         Some(p) => {

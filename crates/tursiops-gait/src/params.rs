@@ -92,9 +92,9 @@ fn model_defaults() -> Result<GaitParams, GaitError> {
         toml::from_str(DEFAULT_MODEL).map_err(|e| bad(e.to_string().replace('\n', " ")))?;
     let gait = table
         .get("gait_defaults")
-        .cloned()
-        .ok_or_else(|| bad("no [gait_defaults]".into()))?;
-    Ok(GaitSpec::from_value(gait, path, GaitParams::BASE)?.params)
+        .and_then(|g| g.as_table())
+        .ok_or_else(|| bad("no [gait_defaults] table".into()))?;
+    Ok(GaitSpec::from_table(gait, path, GaitParams::BASE)?.params)
 }
 
 impl Default for GaitParams {

@@ -79,18 +79,20 @@ impl GaitSpec {
         GaitSpec::from_file(file, base)
     }
 
-    /// A gait table already parsed (a model file's `[gait_defaults]`) over `base`.
-    pub(crate) fn from_value(
-        value: toml::Value,
+    /// A gait table already parsed (a model file's `[gait_defaults]`) over `base`; `path`
+    /// labels errors.
+    pub fn from_table(
+        table: &toml::Table,
         path: &Path,
         base: GaitParams,
     ) -> Result<GaitSpec, GaitError> {
-        let file: GaitFile = value
-            .try_into()
-            .map_err(|e: toml::de::Error| GaitError::File {
-                path: path.display().to_string(),
-                message: e.to_string().replace('\n', " ").trim().to_string(),
-            })?;
+        let file: GaitFile =
+            toml::Value::Table(table.clone())
+                .try_into()
+                .map_err(|e: toml::de::Error| GaitError::File {
+                    path: path.display().to_string(),
+                    message: e.to_string().replace('\n', " ").trim().to_string(),
+                })?;
         GaitSpec::from_file(file, base)
     }
 
