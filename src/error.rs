@@ -17,6 +17,14 @@ pub enum Error {
     /// Metrics of the resulting trajectory.
     #[error(transparent)]
     Metrics(#[from] tursiops_metrics::MetricsError),
+    /// The simulation diverged; `advice` says what to try for this integrator.
+    #[error("{source}; {advice}")]
+    Diverged {
+        /// Where, when and what diverged.
+        source: tursiops_dynamics::DynamicsError,
+        /// What to try: a fixed step may be too long; an adaptive one points at the model.
+        advice: &'static str,
+    },
     /// A simulation setting is out of range.
     #[error("`{key}` = {value}: {reason}")]
     InvalidValue {

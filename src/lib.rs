@@ -81,9 +81,13 @@
 
 mod error;
 mod simulation;
+pub mod work_precision;
 
 pub use error::Error;
-pub use simulation::{ComponentDerivatives, Simulation, SimulationResult, Stability, Trajectory};
+pub use simulation::{
+    ComponentDerivatives, MAX_RECORDED_ROWS, MAX_STEPS, Simulation, SimulationResult, Stability,
+    Trajectory, simulation_size,
+};
 
 pub use tursiops_dynamics as dynamics;
 pub use tursiops_gait as gait;

@@ -1,6 +1,6 @@
 use tursiops_dynamics::{
-    BodyDynamics, Dopri5, DynamicsOptions, IntegratorKind, Rk4, SemiImplicitEuler, Simulator,
-    State, StateVector, integrate,
+    BodyDynamics, Dopri5, DynamicsError, DynamicsOptions, Integrator, IntegratorKind, OdeSystem,
+    Rk4, SemiImplicitEuler, Simulator, State, StateVector, integrate,
 };
 use tursiops_gait::{GaitParams, JointNames, PatternGait};
 use tursiops_hydro::{ForceModel, ModelSpec};
@@ -63,6 +63,93 @@ impl Trajectory {
     }
 }
 
+/// The most integrator steps one run takes (`duration_s / dt_s`): about an hour of
+/// computing at the paper model's speed. Longer runs are refused before anything is
+/// allocated.
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
+/// The most trajectory rows one run keeps (`steps / record_every`): 20 million rows of
+/// nine `f64` columns are 1.4 GB. Record less often for longer runs.
+pub const MAX_RECORDED_ROWS: u64 = 20_000_000;
+
+/// The number of steps of `duration_s` at `dt_s`, and of rows recorded every
+/// `record_every` steps, checked against [`MAX_STEPS`] and [`MAX_RECORDED_ROWS`].
+///
+/// ```
+/// let (steps, rows) = tursiops::simulation_size(300.0, 1e-3, 10)?;
+/// assert_eq!((steps, rows), (300_000, 30_001));
+/// assert!(tursiops::simulation_size(1e300, 1e-3, 10).is_err());
+/// # Ok::<(), tursiops::Error>(())
+/// ```
+pub fn simulation_size(
+    duration_s: f64,
+    dt_s: f64,
+    record_every: usize,
+) -> Result<(usize, usize), Error> {
+    // Exponent form for huge and tiny values: `1e300`, not three hundred digits.
+    let shown = |v: f64| {
+        if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
+            format!("{v:e}")
+        } else {
+            format!("{v}")
+        }
+    };
+    let invalid = |key: &str, v: f64, reason: String| Error::InvalidValue {
+        key: key.into(),
+        value: shown(v),
+        reason,
+    };
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(invalid(
+            "dt_s",
+            dt_s,
+            "the time step must be finite and positive".into(),
+        ));
+    }
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return Err(invalid(
+            "duration_s",
+            duration_s,
+            "the duration must be finite and positive".into(),
+        ));
+    }
+    if dt_s > duration_s {
+        return Err(invalid(
+            "dt_s",
+            dt_s,
+            "the time step is longer than the duration".into(),
+        ));
+    }
+    let steps = (duration_s / dt_s).round();
+    // `steps` is at least 1 here (dt <= duration); compare as f64 before converting, so
+    // that 1e300 steps cannot wrap.
+    if steps > MAX_STEPS as f64 {
+        return Err(invalid(
+            "duration_s",
+            duration_s,
+            format!(
+                "{steps:.3e} steps of {} s; at most {MAX_STEPS} steps (duration / time step) per run",
+                shown(dt_s)
+            ),
+        ));
+    }
+    let steps = steps as u64;
+    let every = record_every.max(1) as u64;
+    // One row per `every` steps plus the start (and the last step when it falls between).
+    let rows = steps / every + 1 + u64::from(!steps.is_multiple_of(every));
+    if rows > MAX_RECORDED_ROWS {
+        return Err(invalid(
+            "duration_s",
+            duration_s,
+            format!(
+                "{rows} recorded rows (a row every {every} steps); at most {MAX_RECORDED_ROWS}: record less often"
+            ),
+        ));
+    }
+    let to_usize = |v: u64| usize::try_from(v).unwrap_or(usize::MAX);
+    Ok((to_usize(steps), to_usize(rows)))
+}
+
 /// What a simulation produced.
 #[derive(Clone, Debug)]
 pub struct SimulationResult {
@@ -80,6 +167,27 @@ pub struct SimulationResult {
     pub final_state: State,
     /// Integrator steps taken (accepted steps for Dormand-Prince).
     pub steps: usize,
+    /// Evaluations of the equations of motion (each one force-model evaluation): the
+    /// cost measure of a work-precision diagram.
+    pub evaluations: u64,
+}
+
+/// Counts the evaluations of the system it wraps.
+struct Counted<'a, S: OdeSystem + ?Sized> {
+    inner: &'a mut S,
+    evaluations: u64,
+}
+
+impl<S: OdeSystem + ?Sized> OdeSystem for Counted<'_, S> {
+    #[inline]
+    fn derivative(&mut self, t: f64, y: &StateVector) -> StateVector {
+        self.evaluations += 1;
+        self.inner.derivative(t, y)
+    }
+
+    fn planar(&self) -> bool {
+        self.inner.planar()
+    }
 }
 
 /// A simulation: robot + force model + gait + integrator. Build it with the consuming
@@ -301,32 +409,48 @@ impl Simulation {
 
     /// Runs the simulation and computes the turning metrics.
     pub fn run(&self) -> Result<SimulationResult, Error> {
+        self.run_impl::<Rk4>(None)
+    }
+
+    /// Runs the simulation with a user's fixed-step [`Integrator`] at the simulation's
+    /// time step (the integrator set by [`integrator`](Simulation::integrator) is not
+    /// used). Its `step` should end with [`tursiops_dynamics::finish_step`].
+    ///
+    /// ```
+    /// use tursiops::dynamics::{Integrator, OdeSystem, StateVector, finish_step};
+    /// use tursiops::Simulation;
+    /// /// The explicit midpoint rule (second order).
+    /// struct Midpoint;
+    /// impl Integrator for Midpoint {
+    ///     fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &mut StateVector, dt: f64) {
+    ///         let k1 = sys.derivative(t, y);
+    ///         let k2 = sys.derivative(t + 0.5 * dt, &(*y + k1 * (0.5 * dt)));
+    ///         *y += k2 * dt;
+    ///         finish_step(sys, y);
+    ///     }
+    ///     fn name(&self) -> &'static str { "midpoint" }
+    /// }
+    /// let r = Simulation::dolphin()?.duration_s(5.0).run_with(&mut Midpoint)?;
+    /// assert_eq!(r.evaluations, 2 * r.steps as u64);
+    /// # Ok::<(), tursiops::Error>(())
+    /// ```
+    pub fn run_with<I: Integrator>(&self, integrator: &mut I) -> Result<SimulationResult, Error> {
+        self.run_impl(Some(integrator))
+    }
+
+    /// The fixed time step, s (for adaptive methods, the output interval's unit).
+    #[must_use]
+    pub fn step_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    fn run_impl<I: Integrator>(&self, custom: Option<&mut I>) -> Result<SimulationResult, Error> {
         let invalid = |key: &str, v: f64, reason: &str| Error::InvalidValue {
             key: key.into(),
             value: format!("{v}"),
             reason: reason.into(),
         };
-        if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
-            return Err(invalid(
-                "dt_s",
-                self.dt_s,
-                "the time step must be finite and positive",
-            ));
-        }
-        if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
-            return Err(invalid(
-                "duration_s",
-                self.duration_s,
-                "the duration must be finite and positive",
-            ));
-        }
-        if self.dt_s > self.duration_s {
-            return Err(invalid(
-                "dt_s",
-                self.dt_s,
-                "the time step is longer than the duration",
-            ));
-        }
+        let (steps, rows) = simulation_size(self.duration_s, self.dt_s, self.record_every)?;
         if let Some((i, v)) = self
             .initial_twist
             .iter()
@@ -367,9 +491,10 @@ impl Simulation {
             nalgebra::UnitQuaternion::from_axis_angle(&Vec3::z_axis(), self.initial_heading_rad);
         let state = State::new(Vec3::zeros(), heading, lin, ang);
         let e0 = dynamics.kinetic_energy(&lin, &ang);
-        let steps = (self.duration_s / self.dt_s).round() as usize;
         let every = self.record_every;
-        let mut traj = Trajectory::with_capacity(steps / every + 2);
+        // Grown as rows arrive beyond the first 2^16, so that a long run that fails early
+        // never held its whole size.
+        let mut traj = Trajectory::with_capacity(rows.min(1 << 16));
         let mut sim = Simulator::new(&self.robot, self.model.as_ref(), gait, dynamics.clone());
         let mut y: StateVector = state.0;
         let mut record = |n: usize, t: f64, y: &StateVector| {
@@ -397,44 +522,37 @@ impl Simulation {
                     .into(),
             });
         }
-        let taken = match self.integrator {
-            IntegratorKind::Rk4 => integrate(
-                &mut sim,
-                &mut Rk4,
-                &mut y,
-                0.0,
-                self.dt_s,
-                steps,
-                &mut record,
-            )
-            .map(|()| steps)?,
-            IntegratorKind::Euler => integrate(
-                &mut sim,
-                &mut SemiImplicitEuler,
-                &mut y,
-                0.0,
-                self.dt_s,
-                steps,
-                &mut record,
-            )
-            .map(|()| steps)?,
-            IntegratorKind::Rapier => self.run_rapier(gait, &state, &mut y, steps, &mut record)?,
-            IntegratorKind::Dopri5 { rtol, atol } => {
-                // Output at every record interval, hit exactly; the steps in between are
-                // chosen by the error control.
-                let dt_out = self.dt_s * every as f64;
-                let n = (self.duration_s / dt_out).round().max(1.0) as usize;
-                let mut dopri = Dopri5 {
-                    rtol,
-                    atol,
-                    ..Dopri5::default()
-                };
-                dopri.integrate(&mut sim, &mut y, 0.0, dt_out, n, |k, t, y| {
-                    record(k * every, t, y)
-                })?;
-                dopri.accepted
-            }
+        let custom_used = custom.is_some();
+        let mut counted = Counted {
+            inner: &mut sim,
+            evaluations: 0,
         };
+        let taken = self
+            .integrate(
+                custom,
+                gait,
+                &state,
+                &mut y,
+                steps,
+                every,
+                &mut counted,
+                &mut record,
+            )
+            .map_err(|e| match e {
+                Error::Dynamics(source @ DynamicsError::Diverged { .. }) => Error::Diverged {
+                    source,
+                    advice: match self.integrator {
+                        IntegratorKind::Dopri5 { .. } => {
+                            "the adaptive step controls the integration error, so the force model drives the body away: check its coefficients"
+                        }
+                        _ => {
+                            "try a shorter time step (dt_s) or the adaptive dopri5; if it diverges at every step, the force model drives the body away: check its coefficients"
+                        }
+                    },
+                },
+                e => e,
+            })?;
+        let evaluations = counted.evaluations;
         let final_state = State(y);
         let e1 = dynamics.kinetic_energy(
             &final_state.linear_velocity(),
@@ -461,6 +579,60 @@ impl Simulation {
             kinetic_energy_end_j: e1,
             final_state,
             steps: taken,
+            // The rapier backend evaluates the force model once per step.
+            evaluations: if self.integrator == IntegratorKind::Rapier && !custom_used {
+                taken as u64
+            } else {
+                evaluations
+            },
+        })
+    }
+
+    /// Steps the chosen integrator (a user's, when given); returns the steps taken.
+    #[allow(clippy::too_many_arguments)]
+    fn integrate<I: Integrator, S: OdeSystem>(
+        &self,
+        custom: Option<&mut I>,
+        gait: &dyn JointTrajectory,
+        state: &State,
+        y: &mut StateVector,
+        steps: usize,
+        every: usize,
+        sim: &mut S,
+        record: &mut dyn FnMut(usize, f64, &StateVector),
+    ) -> Result<usize, Error> {
+        if let Some(integrator) = custom {
+            integrate(sim, integrator, y, 0.0, self.dt_s, steps, &mut *record)?;
+            return Ok(steps);
+        }
+        Ok(match self.integrator {
+            IntegratorKind::Rk4 => {
+                integrate(sim, &mut Rk4, y, 0.0, self.dt_s, steps, &mut *record).map(|()| steps)?
+            }
+            IntegratorKind::Euler => integrate(
+                sim,
+                &mut SemiImplicitEuler,
+                y,
+                0.0,
+                self.dt_s,
+                steps,
+                &mut *record,
+            )
+            .map(|()| steps)?,
+            IntegratorKind::Rapier => self.run_rapier(gait, state, y, steps, record)?,
+            IntegratorKind::Dopri5 { rtol, atol } => {
+                // Output at every record interval, hit exactly; the steps in between are
+                // chosen by the error control.
+                let dt_out = self.dt_s * every as f64;
+                let n = (self.duration_s / dt_out).round().max(1.0) as usize;
+                let mut dopri = Dopri5 {
+                    rtol,
+                    atol,
+                    ..Dopri5::default()
+                };
+                dopri.integrate(sim, y, 0.0, dt_out, n, |k, t, y| record(k * every, t, y))?;
+                dopri.accepted
+            }
         })
     }
 }

@@ -4,7 +4,7 @@
 //! Reference files hold `[[series]]`: a pattern, fixed settings, the swept setting and its
 //! values, and the reported `{min, max}` of the yaw rate and the radius over the series.
 //! Measurement files hold `[[point]]`: a pattern, its settings and a measured `radius_m`
-//! and/or `yaw_rate_rad_s`.
+//! and/or `yaw_rate_rad_s`; the same points may come as CSV, one per row.
 
 use std::path::Path;
 
@@ -160,7 +160,113 @@ impl Reference {
         Ok(r)
     }
 
-    /// Reads and parses a file.
+    /// Parses measured points from CSV: a header naming the columns (`pattern`, and any of
+    /// `pectoral_frequency_hz`, `head_offset_deg`, `radius_m`, `yaw_rate_rad_s`), then one
+    /// point per row; an empty cell is a value not measured (or the setting's default).
+    /// `#` lines are comments; no quoting. `path` labels errors.
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use tursiops_calibrate::Reference;
+    /// let csv = "pattern,head_offset_deg,radius_m,yaw_rate_rad_s\nIII,20,1.6,\nIII,30,,0.2\n";
+    /// let r = Reference::from_csv(csv, Path::new("points.csv"))?;
+    /// assert_eq!(r.point.len(), 2);
+    /// assert_eq!(r.point[1].radius_m, None);
+    /// # Ok::<(), tursiops::Error>(())
+    /// ```
+    pub fn from_csv(text: &str, path: &Path) -> Result<Reference, Error> {
+        let bad = |line: usize, key: &str, value: &str, reason: &str| Error::InvalidValue {
+            key: format!("{}: line {line}: {key}", path.display()),
+            value: value.to_string(),
+            reason: reason.into(),
+        };
+        const COLUMNS: [&str; 5] = [
+            "pattern",
+            "pectoral_frequency_hz",
+            "head_offset_deg",
+            "radius_m",
+            "yaw_rate_rad_s",
+        ];
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut header: Option<Vec<&str>> = None;
+        let mut point = Vec::new();
+        for (n, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            let Some(keys) = &header else {
+                if let Some(k) = cells.iter().find(|k| !COLUMNS.contains(k)) {
+                    return Err(bad(
+                        n + 1,
+                        "header",
+                        k,
+                        "unknown column; expected pattern, pectoral_frequency_hz, head_offset_deg, radius_m, yaw_rate_rad_s",
+                    ));
+                }
+                if !cells.contains(&"pattern") {
+                    return Err(bad(n + 1, "header", line, "needs a `pattern` column"));
+                }
+                header = Some(cells);
+                continue;
+            };
+            if cells.len() != keys.len() {
+                return Err(bad(
+                    n + 1,
+                    "row",
+                    line,
+                    &format!("{} values for {} columns", cells.len(), keys.len()),
+                ));
+            }
+            let mut p = Point {
+                pattern: String::new(),
+                pectoral_frequency_hz: 1.0,
+                head_offset_deg: 0.0,
+                radius_m: None,
+                yaw_rate_rad_s: None,
+            };
+            for (key, cell) in keys.iter().zip(&cells) {
+                if *key == "pattern" {
+                    p.pattern = (*cell).to_string();
+                    continue;
+                }
+                if cell.is_empty() {
+                    continue;
+                }
+                let v = cell
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| bad(n + 1, key, cell, "not a finite number"))?;
+                match *key {
+                    "pectoral_frequency_hz" => p.pectoral_frequency_hz = v,
+                    "head_offset_deg" => p.head_offset_deg = v,
+                    "radius_m" => p.radius_m = Some(v),
+                    _ => p.yaw_rate_rad_s = Some(v),
+                }
+            }
+            if p.radius_m.is_none() && p.yaw_rate_rad_s.is_none() {
+                return Err(bad(
+                    n + 1,
+                    "row",
+                    line,
+                    "a point needs radius_m or yaw_rate_rad_s",
+                ));
+            }
+            point.push(p);
+        }
+        if point.is_empty() {
+            return Err(bad(0, "point", "none", "the file holds no points"));
+        }
+        Ok(Reference {
+            point,
+            ..Reference::default()
+        })
+    }
+
+    /// Reads and parses a file: CSV points ([`Reference::from_csv`]) for a `.csv` path,
+    /// TOML ([`Reference::from_toml`]) otherwise.
     pub fn load(path: impl AsRef<Path>) -> Result<Reference, Error> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| Error::InvalidValue {
@@ -168,7 +274,14 @@ impl Reference {
             value: "(file)".into(),
             reason: format!("cannot read: {e}"),
         })?;
-        Reference::from_toml(&text, path)
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+        {
+            Reference::from_csv(&text, path)
+        } else {
+            Reference::from_toml(&text, path)
+        }
     }
 
     /// The paper's reported results.

@@ -26,4 +26,12 @@ proptest! {
     fn reference_loader_never_panics_on_arbitrary_text(s in "\\PC{0,400}") {
         let _ = Reference::from_toml(&s, Path::new("r.toml"));
     }
+
+    #[test]
+    fn csv_points_never_panic(m in prop::collection::vec(mutation(), 1..4)) {
+        let csv = "# measured\npattern,pectoral_frequency_hz,head_offset_deg,radius_m,yaw_rate_rad_s\nIII,1,20,1.6,\nIV,1.5,30,,0.3\n";
+        if let Ok(r) = Reference::from_csv(&apply(csv, &m), Path::new("p.csv")) {
+            assert!(!r.point.is_empty());
+        }
+    }
 }

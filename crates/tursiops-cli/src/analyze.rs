@@ -15,7 +15,7 @@ use serde::Serialize;
 use tursiops::metrics::{MetricsOptions, Path2, TurningMetrics, turning_metrics};
 
 use crate::args::AnalyzeArgs;
-use crate::output::finite;
+use crate::output::{finite, num};
 
 /// A trajectory read from CSV, in SI units.
 pub struct Recorded {
@@ -38,6 +38,13 @@ fn column(header: &[String], names: &[(&str, f64)]) -> Option<(usize, f64)> {
 pub fn read_csv(path: &Path) -> anyhow::Result<Recorded> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read", path.display()))?;
+    parse_csv(&text, path)
+}
+
+/// Parses trajectory CSV text (a UTF-8 byte-order mark, as spreadsheet programs write,
+/// is skipped); `path` labels errors.
+pub fn parse_csv(text: &str, path: &Path) -> anyhow::Result<Recorded> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut meta = HashMap::new();
     let mut header: Option<Vec<String>> = None;
     let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
@@ -164,7 +171,7 @@ pub fn metrics_of(
         .unwrap_or(1.011);
     for (flag, v) in [("--period", period_s), ("--body-length", body_length_m)] {
         if !(v.is_finite() && v > 0.0) {
-            bail!("{flag} {v}: must be a finite positive number");
+            bail!("{flag} {}: must be a finite positive number", num(v));
         }
     }
     let m = turning_metrics(

@@ -57,6 +57,32 @@ pub struct BenchArgs {
     /// embedded default) or `none`.
     #[arg(long, value_name = "M", default_value = "paper", value_parser = values::model)]
     pub model: ModelArg,
+    /// The work-precision diagram instead: for each integrator a ladder of steps or
+    /// tolerances, each rung's error against a Dormand-Prince reference at rtol 1e-12,
+    /// and its cost.
+    #[arg(long)]
+    pub work_precision: bool,
+    /// Integrators of the work-precision diagram (default: all four).
+    #[arg(
+        long,
+        value_name = "NAME,...",
+        value_delimiter = ',',
+        value_enum,
+        requires = "work_precision"
+    )]
+    pub integrators: Vec<IntegratorArg>,
+    /// Simulated duration of the work-precision case, s.
+    #[arg(
+        long = "duration",
+        value_name = "S",
+        default_value_t = 60.0,
+        allow_negative_numbers = true,
+        requires = "work_precision"
+    )]
+    pub duration_s: f64,
+    /// Write the work-precision diagram (error against cost, log-log) as SVG.
+    #[arg(long, value_name = "FILE", requires = "work_precision")]
+    pub svg: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -167,12 +193,21 @@ pub struct CompareArgs {
 pub struct SweepArgs {
     #[command(flatten)]
     pub gait: GaitArgs,
-    /// Worker threads (default: all cores). Results do not depend on it.
+    /// Worker threads (default: all cores, at most 256). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
-    /// Print a JSON array.
+    /// The cases from a file instead of a comma list: CSV with a header of gait-file keys
+    /// (`pectoral_frequency_hz`, `head_offset_deg`, `pectoral_posture_deg`, `pattern`, ...)
+    /// and one case per row, or TOML with one `[[case]]` table per case. Each case's keys
+    /// replace the flags' values.
+    #[arg(long, value_name = "FILE")]
+    pub cases: Option<PathBuf>,
+    /// Print a JSON array, one object per case, written as the cases finish.
     #[arg(long)]
     pub json: bool,
+    /// Print JSON Lines: one compact object per case and line, as the cases finish.
+    #[arg(long)]
+    pub jsonl: bool,
 }
 
 #[derive(Debug, Args)]

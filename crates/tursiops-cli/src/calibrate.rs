@@ -1,7 +1,7 @@
 //! `tursiops calibrate`.
 
 use std::io::IsTerminal;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::bail;
@@ -9,7 +9,7 @@ use serde_json::json;
 use tursiops_calibrate::{Method, Reference, Setup, calibrate as fit, calibrated_model, findings};
 
 use crate::args::{CalibrateArgs, MethodArg};
-use crate::output::{finite, write_atomic};
+use crate::output::{check_output, finite, write_atomic};
 
 /// The minimiser of `--method` and its name on the command line (for the header of the
 /// file `calibrate` writes).
@@ -26,8 +26,18 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     if !(a.duration_s.is_finite() && a.duration_s > 10.0) {
         bail!(
             "--duration {}: must be finite and longer than 10 s",
-            a.duration_s
+            crate::output::num(a.duration_s)
         );
+    }
+    crate::case::check_size(a.duration_s, 1e-3)?;
+    // Everything the fit reads stays as it is; the output folder exists before hours of
+    // fitting start.
+    let mut inputs: Vec<PathBuf> = vec![a.data.clone()];
+    inputs.extend(robot.files().iter().cloned());
+    inputs.extend(a.setup.model.file().cloned());
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    if let Some(out) = &a.out {
+        check_output("--out", out, &inputs)?;
     }
     let mut setup = Setup::new(robot, &spec);
     setup.duration_s = a.duration_s;
@@ -56,9 +66,8 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &a.out {
         let when = utc_now();
         let text = calibrated_model(&setup, &cal, &a.data, &when)?;
-        let mut inputs: Vec<&Path> = vec![a.data.as_path()];
-        inputs.extend(a.setup.model.file().map(|p| p.as_path()));
         write_atomic(
+            "--out",
             out,
             format!(
                 "# Written by `tursiops calibrate --data {} --model {}{} --free {} --norm {} --method {} --iterations {} --duration {}`.\n{text}",

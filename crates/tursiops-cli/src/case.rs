@@ -11,7 +11,7 @@ use tursiops::robot::Robot;
 use tursiops::{Simulation, SimulationResult};
 
 use crate::args::{DirectionArg, GaitArgs, IntegratorArg, SetupArgs};
-use crate::output::{RunRecord, angle_deg, finite};
+use crate::output::{RunRecord, angle_deg, finite, num};
 use crate::values::{ModelArg, TankArg};
 
 pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
@@ -33,8 +33,25 @@ fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        bail!("{flag} {v}: must be a finite positive number")
+        bail!("{flag} {}: must be a finite positive number", num(v))
     }
+}
+
+/// Refuses a `--duration` and `--dt` whose run would exceed the documented limits
+/// ([`tursiops::MAX_STEPS`], [`tursiops::MAX_RECORDED_ROWS`]) before anything is allocated.
+pub fn check_size(duration_s: f64, dt_s: f64) -> anyhow::Result<()> {
+    if let Err(e) = tursiops::simulation_size(duration_s, dt_s, 10) {
+        let reason = match e {
+            tursiops::Error::InvalidValue { reason, .. } => reason,
+            e => e.to_string(),
+        };
+        bail!(
+            "--duration {} with --dt {}: {reason}",
+            num(duration_s),
+            num(dt_s)
+        );
+    }
+    Ok(())
 }
 
 impl SetupArgs {
@@ -100,17 +117,16 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     let duration_s = positive("--duration", a.duration_s)?;
     let dt_s = positive("--dt", a.dt_s)?;
     if dt_s > duration_s {
-        bail!("--dt {dt_s}: longer than --duration {duration_s}");
+        bail!(
+            "--dt {}: longer than --duration {}",
+            num(dt_s),
+            num(duration_s)
+        );
     }
     let freq_hz = match &a.freq {
         Some(v) => v.clone(),
         None => vec![params.pectoral_frequency_hz],
     };
-    if params.pattern.uses_fins() {
-        for f in &freq_hz {
-            positive("--freq", *f)?;
-        }
-    }
     let head_deg = match &a.head_deg {
         Some(v) => v.clone(),
         None => vec![angle_deg(params.head_offset_rad)],
@@ -118,23 +134,71 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     if let Some(v) = a.caudal_freq_hz {
         params.caudal_frequency_hz = positive("--caudal-freq", v)?;
     }
-    let deg = |v: Option<f64>, target: &mut f64| {
+    // Each flag checked in its own units, so that the message names what was typed.
+    let set = |flag: &str, v: Option<f64>, target: &mut f64, scale: f64, amplitude: bool| {
         if let Some(v) = v {
-            *target = v.to_radians();
+            if !v.is_finite() || (amplitude && v < 0.0) {
+                bail!(
+                    "{flag} {}: must be finite{}",
+                    num(v),
+                    if amplitude { " and not negative" } else { "" }
+                );
+            }
+            *target = v * scale;
         }
+        Ok(())
     };
-    deg(a.caudal_amp_deg, &mut params.caudal_amplitude_rad);
-    deg(a.caudal_bias_deg, &mut params.caudal_bias_rad);
-    deg(a.flap_amp_deg, &mut params.flap_amplitude_rad);
-    deg(a.swing_amp_deg, &mut params.swing_amplitude_rad);
-    deg(a.posture_deg, &mut params.pectoral_posture_rad);
-    deg(a.phase_deg, &mut params.pectoral_phase_rad);
-    if let Some(v) = a.outer_ratio {
-        params.outer_amplitude_ratio = v;
-    }
-    if let Some(v) = a.ramp_s {
-        params.ramp_s = v;
-    }
+    let rad = std::f64::consts::PI / 180.0;
+    set(
+        "--caudal-amp-deg",
+        a.caudal_amp_deg,
+        &mut params.caudal_amplitude_rad,
+        rad,
+        true,
+    )?;
+    set(
+        "--caudal-bias-deg",
+        a.caudal_bias_deg,
+        &mut params.caudal_bias_rad,
+        rad,
+        false,
+    )?;
+    set(
+        "--flap-amp-deg",
+        a.flap_amp_deg,
+        &mut params.flap_amplitude_rad,
+        rad,
+        true,
+    )?;
+    set(
+        "--swing-amp-deg",
+        a.swing_amp_deg,
+        &mut params.swing_amplitude_rad,
+        rad,
+        true,
+    )?;
+    set(
+        "--posture-deg",
+        a.posture_deg,
+        &mut params.pectoral_posture_rad,
+        rad,
+        false,
+    )?;
+    set(
+        "--phase-deg",
+        a.phase_deg,
+        &mut params.pectoral_phase_rad,
+        rad,
+        false,
+    )?;
+    set(
+        "--outer-ratio",
+        a.outer_ratio,
+        &mut params.outer_amplitude_ratio,
+        1.0,
+        true,
+    )?;
+    set("--ramp", a.ramp_s, &mut params.ramp_s, 1.0, true)?;
     positive("--rtol", a.rtol)?;
     positive("--atol", a.atol)?;
     let (integrator, integrator_name) = match a.integrator {
@@ -165,6 +229,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     let twist = a.initial_twist.map_or([0.0; 6], |t| t.0);
     let mut inputs: Vec<PathBuf> = Vec::new();
     inputs.extend(a.setup.robot.iter().cloned());
+    inputs.extend(robot.files().iter().cloned());
     inputs.extend(a.gait.iter().cloned());
     inputs.extend(a.setup.model.file().cloned());
     let base = Case {
@@ -184,26 +249,17 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         dt_s,
         inputs,
     };
-    // The fixed-step integrators must resolve the fastest oscillation of the gait: a step
-    // longer than an eighth of its period aliases the forcing (results without meaning
-    // that may or may not diverge).
-    if !matches!(integrator, IntegratorKind::Dopri5 { .. }) {
-        let mut fastest = params.caudal_frequency_hz;
-        if params.pattern.uses_fins() {
-            fastest = freq_hz.iter().copied().fold(fastest, f64::max);
-        }
-        let limit = 1.0 / (8.0 * fastest);
-        if dt_s > limit {
-            bail!(
-                "--dt {dt_s}: too coarse for the gait: at most {limit:.4} s (an eighth of the fastest period, {:.4} s)",
-                1.0 / fastest
-            );
-        }
-    }
     // Validate every combination against the robot now, so that errors name the values.
+    // A frequency that is not a flag's came from the gait file or the model's defaults.
+    let freq_source = match (&a.freq, &a.gait) {
+        (Some(_), _) => "--freq".to_string(),
+        (None, Some(g)) => format!("{}: pectoral_frequency_hz", g.display()),
+        (None, None) => format!("{}: pectoral_frequency_hz", base.model.path().display()),
+    };
+    check_size(duration_s, dt_s)?;
     for &f in &freq_hz {
         for &h in &head_deg {
-            base.with(f, h).gait()?;
+            base.with(f, h).check(&freq_source)?;
         }
     }
     Ok((base, Lists { freq_hz, head_deg }))
@@ -221,6 +277,35 @@ impl Case {
             0.0
         };
         c
+    }
+
+    /// The checks of a single case before it runs: a positive pectoral frequency (named
+    /// `freq_source` in the message) for the patterns that move the fins, a fixed time
+    /// step that resolves the gait, and a gait the robot's joints can follow.
+    pub fn check(&self, freq_source: &str) -> anyhow::Result<()> {
+        let p = &self.params;
+        if p.pattern.uses_fins() {
+            positive(freq_source, p.pectoral_frequency_hz)?;
+        }
+        // The fixed-step integrators must resolve the fastest oscillation of the gait: a
+        // step longer than an eighth of its period aliases the forcing (results without
+        // meaning that may or may not diverge).
+        if !matches!(self.integrator, IntegratorKind::Dopri5 { .. }) {
+            let mut fastest = p.caudal_frequency_hz;
+            if p.pattern.uses_fins() {
+                fastest = fastest.max(p.pectoral_frequency_hz);
+            }
+            let limit = 1.0 / (8.0 * fastest);
+            if self.dt_s > limit {
+                bail!(
+                    "--dt {}: too coarse for the gait: at most {limit:.4} s (an eighth of the fastest period, {:.4} s)",
+                    self.dt_s,
+                    1.0 / fastest
+                );
+            }
+        }
+        self.gait()?;
+        Ok(())
     }
 
     fn gait(&self) -> anyhow::Result<PatternGait> {

@@ -1,28 +1,24 @@
 //! The subcommands.
 
-use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::bail;
-use rayon::prelude::*;
 use serde_json::json;
 use tursiops::SimulationResult;
 use tursiops::robot::JointKind;
 
 use crate::args::{
     BenchArgs, Cli, Command, CompareArgs, IntegratorArg, RobotArgs, SimulateArgs, StabilityArgs,
-    SweepArgs,
 };
 use crate::case::{Case, Lists, case, load_model_spec, load_robot};
-use crate::output::{RunRecord, angle_deg, write_atomic};
+use crate::output::{RunRecord, angle_deg, check_output, write_atomic_with};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Robot(a) => robot(a),
         Command::Simulate(a) => simulate(*a),
-        Command::Sweep(a) => sweep(*a),
+        Command::Sweep(a) => crate::sweep::sweep(*a),
         Command::Analyze(a) => crate::analyze::analyze(a),
         Command::Plot(a) => crate::plot::plot(*a),
         Command::Forces(a) => crate::forces::forces(a),
@@ -34,29 +30,35 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// The trajectory as CSV, with `# key=value` comments that `analyze` reads back.
-pub fn trajectory_csv(case: &Case, r: &SimulationResult) -> String {
+/// Writes the trajectory as CSV, with `# key=value` comments that `analyze` reads back.
+pub fn write_trajectory_csv(
+    w: &mut dyn std::io::Write,
+    case: &Case,
+    r: &SimulationResult,
+) -> std::io::Result<()> {
     let t = &r.trajectory;
-    let mut s = String::with_capacity(t.len() * 120 + 256);
-    let _ = writeln!(
-        s,
+    writeln!(
+        w,
         "# tursiops simulate: pattern={} pectoral_frequency_hz={} head_offset_deg={} model={} integrator={}",
         case.params.pattern,
         case.params.pectoral_frequency_hz,
         angle_deg(case.params.head_offset_rad),
         case.model.name,
         case.integrator_name
-    );
-    let _ = writeln!(
-        s,
+    )?;
+    writeln!(
+        w,
         "# period_s={} body_length_m={}",
         r.period_s,
         case.robot.body_length_m()
-    );
-    s.push_str("t_s,x_m,y_m,z_m,yaw_rad,u_m_s,v_m_s,r_rad_s,kinetic_energy_j\n");
+    )?;
+    writeln!(
+        w,
+        "t_s,x_m,y_m,z_m,yaw_rad,u_m_s,v_m_s,r_rad_s,kinetic_energy_j"
+    )?;
     for i in 0..t.len() {
-        let _ = writeln!(
-            s,
+        writeln!(
+            w,
             "{},{},{},{},{},{},{},{},{}",
             t.t_s[i],
             t.x_m[i],
@@ -67,9 +69,9 @@ pub fn trajectory_csv(case: &Case, r: &SimulationResult) -> String {
             t.v_m_s[i],
             t.r_rad_s[i],
             t.kinetic_energy_j[i]
-        );
+        )?;
     }
-    s
+    Ok(())
 }
 
 fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
@@ -85,10 +87,15 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
+    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+    if let Some(out) = &a.out {
+        check_output("--out", out, &inputs)?;
+    }
     let result = case.run()?;
     if let Some(out) = &a.out {
-        let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-        write_atomic(out, trajectory_csv(&case, &result).as_bytes(), &inputs)?;
+        write_atomic_with("--out", out, &inputs, |w| {
+            write_trajectory_csv(w, &case, &result)
+        })?;
     }
     let rec = case.record(&result);
     if a.json {
@@ -221,118 +228,6 @@ fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The cases of a sweep: one list may have several values.
-pub fn sweep_cases(base: &Case, lists: &Lists) -> anyhow::Result<(Vec<Case>, &'static str)> {
-    match (lists.freq_hz.len() > 1, lists.head_deg.len() > 1) {
-        (true, true) => {
-            bail!("sweep one parameter at a time: --freq and --head-deg both have several values")
-        }
-        (true, false) => Ok((
-            lists
-                .freq_hz
-                .iter()
-                .map(|&f| base.with(f, lists.head_deg[0]))
-                .collect(),
-            "pectoral_frequency_hz",
-        )),
-        (false, true) => Ok((
-            lists
-                .head_deg
-                .iter()
-                .map(|&h| base.with(lists.freq_hz[0], h))
-                .collect(),
-            "head_offset_deg",
-        )),
-        (false, false) => Ok((
-            vec![base.with(lists.freq_hz[0], lists.head_deg[0])],
-            "pectoral_frequency_hz",
-        )),
-    }
-}
-
-/// Runs `cases` on a pool of `threads` workers (all cores by default), with a progress bar
-/// on stderr when `progress` is set and stderr is a terminal. Results come back in order
-/// and do not depend on the thread count.
-pub fn run_cases(
-    cases: &[Case],
-    threads: Option<usize>,
-    progress: bool,
-) -> anyhow::Result<Vec<(RunRecord, SimulationResult)>> {
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            bail!("--threads 0: must be at least 1");
-        }
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build()?;
-    let bar = if progress && std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(cases.len() as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} cases {msg}",
-        ) {
-            bar.set_style(style);
-        }
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    let out = pool.install(|| {
-        cases
-            .par_iter()
-            .map(|c| {
-                let r = c.run();
-                bar.inc(1);
-                r.map(|r| (c.record(&r), r))
-            })
-            .collect::<anyhow::Result<Vec<_>>>()
-    });
-    bar.finish_and_clear();
-    out
-}
-
-fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
-    let (base, lists) = case(&a.gait)?;
-    let (cases, swept) = sweep_cases(&base, &lists)?;
-    let results = run_cases(&cases, a.threads, !a.json)?;
-    let records: Vec<&RunRecord> = results.iter().map(|(r, _)| r).collect();
-    if a.json {
-        outln!("{}", serde_json::to_string_pretty(&records)?);
-        return Ok(ExitCode::SUCCESS);
-    }
-    outln!(
-        "pattern {} ({}), model {}, swept {swept}",
-        base.params.pattern,
-        format!("{:?}", base.params.direction).to_lowercase(),
-        base.model.name
-    );
-    outln!(
-        "{:>8} {:>9} {:>12} {:>10} {:>8} {:>9} {:>8} {:>12}",
-        "freq_Hz",
-        "head_deg",
-        "yaw_rad_s",
-        "radius_m",
-        "radius_BL",
-        "speed_m_s",
-        "settled",
-        "transient_s"
-    );
-    for r in &records {
-        outln!(
-            "{:>8.3} {:>9.2} {:>12.5} {:>10.4} {:>8.3} {:>9.4} {:>8} {:>12.1}",
-            r.pectoral_frequency_hz,
-            r.head_offset_deg,
-            r.yaw_rate_rad_s,
-            r.radius_m.unwrap_or(f64::INFINITY),
-            r.radius_bl.unwrap_or(f64::INFINITY),
-            r.speed_m_s,
-            if r.settled { "yes" } else { "NO" },
-            r.transient_s
-        );
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
 fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
@@ -343,8 +238,7 @@ fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
         c.model.build(&c.robot)?;
         cases.push(c);
     }
-    let results = run_cases(&cases, a.threads, !a.json)?;
-    let records: Vec<&RunRecord> = results.iter().map(|(r, _)| r).collect();
+    let records = crate::sweep::run_all(&cases, a.threads, !a.json)?;
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&records)?);
         return Ok(ExitCode::SUCCESS);
@@ -397,6 +291,12 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     use tursiops::{GaitParams, Pattern, Simulation};
     if a.repeat == 0 {
         bail!("--repeat 0: must be at least 1");
+    }
+    if a.work_precision {
+        if a.integrator.is_some() {
+            bail!("--integrator with --work-precision: name the ladders with --integrators");
+        }
+        return crate::work_precision::work_precision(&a);
     }
     let kinds: Vec<(&str, IntegratorKind)> = match a.integrator {
         None => vec![

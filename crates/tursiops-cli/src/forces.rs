@@ -8,14 +8,33 @@ use tursiops::hydro::{BodyState, ForceInput, ForceModel};
 use tursiops::robot::{JointMotion, Kinematics, Vec3};
 
 use crate::args::ForcesArgs;
+use crate::output::num;
 
 pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     let (robot, spec) = a.setup.load()?;
     let model = spec.build(&robot)?;
     let s = a.state.0;
+    // The bounds at which a simulation counts as diverged: beyond them no model's forces
+    // mean anything, and the quadratic laws overflow.
+    use tursiops::dynamics::{MAX_RATE_RAD_S, MAX_SPEED_M_S};
+    let names = ["u", "v", "w", "p", "q", "r"];
+    for (i, v) in s.iter().enumerate() {
+        let (bound, unit) = if i < 3 {
+            (MAX_SPEED_M_S, "m/s")
+        } else {
+            (MAX_RATE_RAD_S, "rad/s")
+        };
+        if v.abs() > bound {
+            bail!(
+                "--state: {} = {} {unit} is beyond {bound} {unit}, where a simulation counts as diverged",
+                names[i],
+                num(*v)
+            );
+        }
+    }
     let stroke = a.stroke_time_s.unwrap_or(f64::INFINITY);
     if stroke.is_nan() || stroke < 0.0 {
-        bail!("--stroke-time {stroke}: must not be negative");
+        bail!("--stroke-time {}: must not be negative", num(stroke));
     }
     let mut motions = vec![JointMotion::default(); robot.joints().len()];
     for (flag, list, is_rate) in [("--joints", &a.joints, false), ("--rates", &a.rates, true)] {
@@ -53,6 +72,17 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     let total = model.wrench(&input);
     let mut parts = Vec::new();
     model.for_each_component(&input, &mut |name, w| parts.push((name.to_string(), w)));
+    let finite =
+        |w: &tursiops::hydro::Wrench| w.force.iter().chain(w.torque.iter()).all(|v| v.is_finite());
+    if !finite(&total) {
+        let culprit = parts
+            .iter()
+            .find(|(_, w)| !finite(w))
+            .map_or("the total", |(n, _)| n.as_str());
+        bail!(
+            "the wrench at this state is not finite (from {culprit}): check the joint rates and the model's coefficients"
+        );
+    }
     if a.json {
         let comp: Vec<_> = parts
             .iter()

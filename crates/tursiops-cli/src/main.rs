@@ -20,10 +20,14 @@ mod calibrate;
 mod case;
 mod commands;
 mod forces;
+#[cfg(test)]
+mod fuzz;
 mod output;
 mod plot;
+mod sweep;
 mod validate;
 mod values;
+mod work_precision;
 
 use std::process::ExitCode;
 
@@ -60,6 +64,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    output::remove_temporaries_on_signal();
     match commands::run(cli) {
         Ok(code) => code,
         // The reader went away (`| head`): nothing more to say, and not a failure.

@@ -1,7 +1,8 @@
 //! Output helpers: the JSON record of a run and atomic file writes.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::{Context, bail};
 use serde::Serialize;
@@ -32,37 +33,128 @@ pub struct RunRecord {
     pub kinetic_energy_end_j: f64,
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed,
-/// then renamed over the target, so an interrupted run never leaves a truncated file.
-/// Refuses to write over any of `inputs`.
-pub fn write_atomic(path: &Path, bytes: &[u8], inputs: &[&Path]) -> anyhow::Result<()> {
-    let canon = |p: &Path| std::fs::canonicalize(p).ok();
-    if let Some(target) = canon(path) {
-        for input in inputs {
-            if canon(input).as_ref() == Some(&target) {
-                bail!("{}: refusing to write over an input file", path.display());
+/// Temporary files being written, removed by the signal handler on SIGINT or SIGTERM.
+static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Installs the handler that removes any temporary output on SIGINT, SIGTERM or SIGHUP
+/// and exits with status 130, so that an interrupted run leaves nothing half-written.
+pub fn remove_temporaries_on_signal() {
+    // A second installation (tests) or a platform without signals: nothing to undo.
+    let _ = ctrlc::set_handler(|| {
+        if let Ok(files) = TEMPORARY.lock() {
+            for f in files.iter() {
+                let _ = std::fs::remove_file(f);
+            }
+        }
+        std::process::exit(130);
+    });
+}
+
+fn kind(t: std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if t.is_symlink() {
+        "a symbolic link"
+    } else if t.is_dir() {
+        "a directory"
+    } else if t.is_fifo() {
+        "a named pipe"
+    } else if t.is_char_device() || t.is_block_device() {
+        "a device"
+    } else if t.is_socket() {
+        "a socket"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// Checks before a run that `path` can take its output: a new path in an existing folder,
+/// or a regular file that is none of `inputs`. Links, pipes and devices are refused: the
+/// atomic rename would replace them with a regular file.
+pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result<()> {
+    let shown = path.display();
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.file_type().is_file() => bail!(
+            "{flag} {shown}: {}; output goes only to a new path or over a regular file",
+            kind(m.file_type())
+        ),
+        Ok(_) => {
+            let canon = |p: &Path| std::fs::canonicalize(p).ok();
+            let target = canon(path);
+            if inputs
+                .iter()
+                .any(|i| target.is_some() && canon(i) == target)
+            {
+                bail!("{flag} {shown}: refusing to write over an input file");
+            }
+        }
+        Err(_) => {
+            let dir = folder(path);
+            match std::fs::metadata(dir) {
+                Ok(m) if m.is_dir() => {}
+                Ok(_) => bail!("{flag} {shown}: {} is not a folder", dir.display()),
+                Err(e) => bail!("{flag} {shown}: folder {}: {e}", dir.display()),
             }
         }
     }
-    let dir = path
-        .parent()
+    Ok(())
+}
+
+fn folder(path: &Path) -> &Path {
+    path.parent()
         .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+        .unwrap_or(Path::new("."))
+}
+
+/// Writes `bytes` to `path` atomically; see [`write_atomic_with`].
+pub fn write_atomic(flag: &str, path: &Path, bytes: &[u8], inputs: &[&Path]) -> anyhow::Result<()> {
+    write_atomic_with(flag, path, inputs, |w| w.write_all(bytes))
+}
+
+/// Writes `path` atomically through `write`: a temporary file in the same folder, flushed,
+/// then renamed over the target, so an interrupted run never leaves a truncated file (and
+/// a signal removes the temporary file). Refuses what [`check_output`] refuses.
+pub fn write_atomic_with(
+    flag: &str,
+    path: &Path,
+    inputs: &[&Path],
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> anyhow::Result<()> {
+    check_output(flag, path, inputs)?;
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    let tmp = folder(path).join(format!(".{name}.tmp{}", std::process::id()));
+    if let Ok(mut files) = TEMPORARY.lock() {
+        files.push(tmp.clone());
+    }
     let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
+        let file = std::fs::File::create(&tmp)?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
+        write(&mut w)?;
+        let file = w
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?;
+        file.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
+    if let Ok(mut files) = TEMPORARY.lock() {
+        files.retain(|f| f != &tmp);
+    }
     result.with_context(|| format!("{}: cannot write", path.display()))
+}
+
+/// A number for a message: as written for ordinary magnitudes, in exponent form for
+/// huge and tiny ones (`1e300`, not three hundred digits).
+pub fn num(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// A finite value or `None` (JSON null).
@@ -77,4 +169,20 @@ pub fn angle_deg(rad: f64) -> f64 {
     let deg = rad.to_degrees();
     let rounded = (deg * 1e9).round() / 1e9;
     if rounded.is_finite() { rounded } else { deg }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn huge_and_tiny_numbers_are_shown_with_an_exponent() {
+        assert_eq!(num(1e300), "1e300");
+        assert_eq!(num(1e-320), "1e-320");
+        assert_eq!(num(-2.5e9), "-2.5e9");
+        assert_eq!(num(300.0), "300");
+        assert_eq!(num(0.001), "0.001");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(f64::NAN), "NaN");
+    }
 }

@@ -2,7 +2,7 @@
 //! yaw rate and turning radius of a sweep against the swept parameter (the paper's
 //! Figs. 5-10).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::bail;
@@ -11,25 +11,38 @@ use plotters::prelude::*;
 use crate::analyze::{metrics_of, read_csv};
 use crate::args::PlotArgs;
 use crate::case::case;
-use crate::commands::{run_cases, sweep_cases};
-use crate::output::write_atomic;
+use crate::output::{check_output, write_atomic};
+use crate::sweep::{Swept, list_cases, run_all};
 
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow::anyhow!("drawing failed: {e:?}")
 }
 
 pub fn plot(a: PlotArgs) -> anyhow::Result<ExitCode> {
-    let svg = match &a.trajectory {
-        Some(path) => trajectory_svg(path)?,
+    let (svg, inputs) = match &a.trajectory {
+        Some(path) => {
+            check_output("--svg", &a.svg, &[path])?;
+            (trajectory_svg(path)?, vec![path.clone()])
+        }
         None => sweep_svg(&a)?,
     };
-    let mut inputs: Vec<&Path> = Vec::new();
-    if let Some(t) = &a.trajectory {
-        inputs.push(t);
-    }
-    write_atomic(&a.svg, svg.as_bytes(), &inputs)?;
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    write_atomic("--svg", &a.svg, svg.as_bytes(), &inputs)?;
     eprintln!("tursiops: wrote {}", a.svg.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The most points a plotted path keeps: a 720-pixel figure shows no more, and a
+/// ten-million-row path would otherwise make an SVG of tens of megabytes.
+const MAX_PLOTTED_POINTS: usize = 4000;
+
+/// Every k-th point of the path (k chosen so that at most `max` remain), and the last.
+fn thinned<'a>(x: &'a [f64], y: &'a [f64], max: usize) -> impl Iterator<Item = (f64, f64)> + 'a {
+    let n = x.len().min(y.len());
+    let k = n.div_ceil(max.max(2) - 1).max(1);
+    (0..n)
+        .filter(move |i| i % k == 0 || *i + 1 == n)
+        .map(move |i| (x[i], y[i]))
 }
 
 /// The path with its fitted circle, equal axes.
@@ -109,7 +122,7 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
             .map_err(err)?;
         chart
             .draw_series(LineSeries::new(
-                rec.x.iter().copied().zip(rec.y.iter().copied()),
+                thinned(&rec.x, &rec.y, MAX_PLOTTED_POINTS),
                 BLUE.stroke_width(2),
             ))
             .map_err(err)?
@@ -140,31 +153,34 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
     Ok(out)
 }
 
-fn sweep_svg(a: &PlotArgs) -> anyhow::Result<String> {
+/// The sweep's figure and the files the sweep read.
+fn sweep_svg(a: &PlotArgs) -> anyhow::Result<(String, Vec<PathBuf>)> {
     let (base, lists) = case(&a.gait)?;
-    let (cases, swept) = sweep_cases(&base, &lists)?;
+    let inputs: Vec<&Path> = base.inputs.iter().map(PathBuf::as_path).collect();
+    check_output("--svg", &a.svg, &inputs)?;
+    let (cases, swept) = list_cases(&base, &lists)?;
     if cases.len() < 2 {
         bail!(
             "plot needs a sweep: give --freq or --head-deg a comma list, or --trajectory FILE.csv"
         );
     }
-    let results = run_cases(&cases, a.threads, true)?;
+    let results = run_all(&cases, a.threads, true)?;
     let xs: Vec<f64> = results
         .iter()
-        .map(|(r, _)| {
-            if swept == "head_offset_deg" {
+        .map(|r| {
+            if swept == Swept::HeadOffset {
                 r.head_offset_deg
             } else {
                 r.pectoral_frequency_hz
             }
         })
         .collect();
-    let yaw: Vec<f64> = results.iter().map(|(r, _)| r.yaw_rate_rad_s).collect();
+    let yaw: Vec<f64> = results.iter().map(|r| r.yaw_rate_rad_s).collect();
     let radius: Vec<f64> = results
         .iter()
-        .map(|(r, _)| r.radius_m.unwrap_or(f64::NAN))
+        .map(|r| r.radius_m.unwrap_or(f64::NAN))
         .collect();
-    let xlabel = if swept == "head_offset_deg" {
+    let xlabel = if swept == Swept::HeadOffset {
         "head offset (deg)"
     } else {
         "pectoral frequency (Hz)"
@@ -225,5 +241,22 @@ fn sweep_svg(a: &PlotArgs) -> anyhow::Result<String> {
         }
         root.present().map_err(err)?;
     }
-    Ok(out)
+    Ok((out, base.inputs.clone()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::thinned;
+
+    #[test]
+    fn a_long_path_is_thinned_to_the_limit_and_keeps_its_ends() {
+        let x: Vec<f64> = (0..1_000_003).map(f64::from).collect();
+        let pts: Vec<(f64, f64)> = thinned(&x, &x, 4000).collect();
+        assert!(pts.len() <= 4000, "{}", pts.len());
+        assert!(pts.len() > 3000, "{}", pts.len());
+        assert_eq!(pts[0], (0.0, 0.0));
+        assert_eq!(pts[pts.len() - 1], (1_000_002.0, 1_000_002.0));
+        let short: Vec<(f64, f64)> = thinned(&x[..10], &x[..10], 4000).collect();
+        assert_eq!(short.len(), 10);
+    }
 }

@@ -169,7 +169,7 @@ fn bad_input_exits_2_with_one_line() {
         "10",
     ]);
     assert!(
-        err.contains("diverged at t = ") && err.contains("reduce the time step"),
+        err.contains("diverged at t = ") && err.contains("try a shorter time step"),
         "{err}"
     );
     let (_, _, err) = tursiops(&["simulate", "--pattern", "III", "--head-deg", "60"]);
@@ -547,4 +547,187 @@ fn a_closed_reader_ends_the_command_quietly() {
         assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("tursiops-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A sweep from a cases file streams one row per case in input order; a case that cannot
+/// run gives a row with its settings and message, the others complete, and the status is 1.
+#[test]
+fn a_cases_file_sweep_reports_a_failing_case_in_its_row_and_runs_the_rest() {
+    let dir = scratch("cases");
+    let csv = dir.join("cases.csv");
+    std::fs::write(
+        &csv,
+        "\u{feff}# three cases, the second beyond the posture joint's limit\npectoral_frequency_hz,pectoral_posture_deg\n0.5,90\n1.0,500\n1.5,90\n",
+    )
+    .unwrap();
+    let (code, out, err) = tursiops(&[
+        "sweep",
+        "--pattern",
+        "I",
+        "--cases",
+        csv.to_str().unwrap(),
+        "--duration",
+        "10",
+        "--jsonl",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("1 of 3 cases failed"), "{err}");
+    let rows: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 3, "{out}");
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r["case"], i, "{r}");
+    }
+    assert!(
+        rows[0]["yaw_rate_rad_s"].as_f64().unwrap() > 0.0,
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[2]["yaw_rate_rad_s"].as_f64().unwrap() > 0.0,
+        "{}",
+        rows[2]
+    );
+    assert_eq!(rows[1]["settings"]["pectoral_posture_deg"], 500.0);
+    let msg = rows[1]["error"].as_str().unwrap();
+    assert!(msg.contains("line 4") && msg.contains("limit"), "{msg}");
+    assert_eq!(rows[1]["pectoral_frequency_hz"], 1.0);
+    // The same sweep as one JSON array, and from a TOML cases file.
+    let toml = dir.join("cases.toml");
+    std::fs::write(
+        &toml,
+        "[[case]]\npectoral_frequency_hz = 0.5\n[[case]]\npectoral_frequency_hz = 1.0\npectoral_posture_deg = 500\n[[case]]\npectoral_frequency_hz = 1.5\n",
+    )
+    .unwrap();
+    let (code, out, err) = tursiops(&[
+        "sweep",
+        "--pattern",
+        "I",
+        "--cases",
+        toml.to_str().unwrap(),
+        "--duration",
+        "10",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let arr = v.as_array().unwrap();
+    assert_eq!(arr.len(), 3);
+    assert_eq!(arr[0]["yaw_rate_rad_s"], rows[0]["yaw_rate_rad_s"]);
+    assert!(
+        arr[1]["error"].as_str().unwrap().contains("case 2"),
+        "{}",
+        arr[1]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Sweeping a setting the pattern does not use says so.
+#[test]
+fn sweeping_a_setting_the_pattern_ignores_warns() {
+    let (code, _, err) = tursiops(&[
+        "sweep",
+        "--pattern",
+        "III",
+        "--freq",
+        "0.5,1",
+        "--duration",
+        "3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("does not move the fins"), "{err}");
+}
+
+/// `--out` onto a link or a named pipe refuses before the run and leaves it as it was.
+#[test]
+fn output_onto_a_link_or_a_pipe_leaves_it_alone() {
+    let dir = scratch("links");
+    let target = dir.join("target.csv");
+    std::fs::write(&target, "kept\n").unwrap();
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let fifo = dir.join("pipe.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    for (path, kind) in [(&link, "symbolic link"), (&fifo, "named pipe")] {
+        let (code, _, err) = tursiops(&[
+            "simulate",
+            "--duration",
+            "2",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(kind), "{err}");
+    }
+    let meta = std::fs::symlink_metadata(&link).unwrap();
+    assert!(meta.file_type().is_symlink());
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "kept\n");
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A signal during the run or the write leaves neither the output nor a temporary file.
+#[test]
+fn a_terminated_run_leaves_no_temporary_file() {
+    use std::process::Stdio;
+    let dir = scratch("sigterm");
+    let out = dir.join("run.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tursiops"))
+        .args([
+            "simulate",
+            "--integrator",
+            "euler",
+            "--duration",
+            "600",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait for the temporary file (the run is over and the write has begun), or give up
+    // and terminate during the run.
+    let start = std::time::Instant::now();
+    let temporary = || {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(Result::ok)
+            .any(|e| e.file_name().to_string_lossy().contains(".tmp"))
+    };
+    while !temporary() && start.elapsed().as_secs() < 60 && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_micros(200));
+    }
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let status = child.wait().unwrap();
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    if status.success() {
+        // It finished before the signal: the output is whole.
+        assert_eq!(left, vec!["run.csv".to_string()]);
+    } else {
+        assert!(left.is_empty(), "{left:?} after {status:?}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

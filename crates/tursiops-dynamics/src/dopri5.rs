@@ -5,7 +5,7 @@
 //! never crosses the next requested time.
 
 use crate::error::DynamicsError;
-use crate::integrators::{Integrator, OdeSystem, check_divergence, finish};
+use crate::integrators::{Integrator, OdeSystem, check_divergence, finish_step};
 use crate::state::StateVector;
 
 const C2: f64 = 1.0 / 5.0;
@@ -145,7 +145,7 @@ impl Dopri5 {
                 if err <= 1.0 && err.is_finite() {
                     t = if last { target } else { t + step };
                     *y = y1;
-                    finish(sys, y);
+                    finish_step(sys, y);
                     check_divergence(t, y)?;
                     k1 = if sys.planar() {
                         sys.derivative(t, y)
@@ -193,7 +193,7 @@ impl Integrator for Dopri5 {
         let k1 = sys.derivative(t, y);
         let (y1, _, _) = self.trial(sys, t, y, &k1, dt);
         *y = y1;
-        finish(sys, y);
+        finish_step(sys, y);
     }
 
     fn name(&self) -> &'static str {

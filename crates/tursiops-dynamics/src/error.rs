@@ -19,9 +19,7 @@ pub enum DynamicsError {
         reason: String,
     },
     /// The state became non-finite or ran away.
-    #[error(
-        "simulation diverged at t = {time_s:.6} s: {variable} = {value:.6e} ({reason}); reduce the time step"
-    )]
+    #[error("simulation diverged at t = {time_s:.6} s: {variable} = {value:.6e} ({reason})")]
     Diverged {
         /// Time of the first bad state, s.
         time_s: f64,

@@ -40,7 +40,7 @@ impl Integrator for Rk4 {
         let k3 = sys.derivative(t + 0.5 * dt, &(*y + k2 * (0.5 * dt)));
         let k4 = sys.derivative(t + dt, &(*y + k3 * dt));
         *y += (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0);
-        finish(sys, y);
+        finish_step(sys, y);
     }
 
     fn name(&self) -> &'static str {
@@ -74,7 +74,7 @@ impl Integrator for SemiImplicitEuler {
         y[4] = c.i;
         y[5] = c.j;
         y[6] = c.k;
-        finish(sys, y);
+        finish_step(sys, y);
     }
 
     fn name(&self) -> &'static str {
@@ -82,8 +82,11 @@ impl Integrator for SemiImplicitEuler {
     }
 }
 
+/// Ends a step as every built-in method does: heave, roll and pitch held at zero for a
+/// planar system, and the attitude quaternion renormalised. A user's [`Integrator`] calls
+/// it last in its `step`.
 #[inline]
-pub(crate) fn finish<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
+pub fn finish_step<S: OdeSystem + ?Sized>(sys: &S, y: &mut StateVector) {
     if sys.planar() {
         // Hold heave, roll and pitch: z, the quaternion's x/y parts, w, p, q.
         y[2] = 0.0;
@@ -131,9 +134,10 @@ pub enum IntegratorKind {
     Rapier,
 }
 
-/// Bounds beyond which a state is said to have diverged.
-const MAX_SPEED_M_S: f64 = 100.0;
-const MAX_RATE_RAD_S: f64 = 1.0e3;
+/// The speed (any body-frame velocity component) beyond which a state has diverged, m/s.
+pub const MAX_SPEED_M_S: f64 = 100.0;
+/// The angular rate (any component) beyond which a state has diverged, rad/s.
+pub const MAX_RATE_RAD_S: f64 = 1.0e3;
 const NAMES: [&str; 13] = [
     "x position",
     "y position",

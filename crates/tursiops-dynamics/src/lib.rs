@@ -32,7 +32,8 @@ pub use body::{BodyDynamics, DynamicsOptions};
 pub use dopri5::Dopri5;
 pub use error::DynamicsError;
 pub use integrators::{
-    Integrator, IntegratorKind, OdeSystem, Rk4, SemiImplicitEuler, check_divergence, integrate,
+    Integrator, IntegratorKind, MAX_RATE_RAD_S, MAX_SPEED_M_S, OdeSystem, Rk4, SemiImplicitEuler,
+    check_divergence, finish_step, integrate,
 };
 pub use simulator::{FreeBody, Simulator, kirchhoff_derivative};
 pub use state::{STATE_DIM, State, StateVector};

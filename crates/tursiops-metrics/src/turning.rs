@@ -193,7 +193,17 @@ pub fn turning_metrics(
     };
     let t0 = path.t[0];
     let span = path.t[n - 1] - t0;
-    let cycles = (span / opts.period_s + 1e-9).floor() as usize;
+    // A cycle must span at least one sampling interval: more cycles than samples carry no
+    // information, and the count bounds the work and memory below.
+    let cycles_f = (span / opts.period_s + 1e-9).floor();
+    if cycles_f > n as f64 {
+        return Err(MetricsError::Input(format!(
+            "period {} s is shorter than the mean sampling interval ({:.3e} s): fewer than one sample per cycle",
+            opts.period_s,
+            span / (n - 1) as f64
+        )));
+    }
+    let cycles = cycles_f as usize;
     if cycles < 2 {
         return Err(MetricsError::Input(format!(
             "{span:.3} s of data hold fewer than two {:.3} s cycles",

@@ -1,8 +1,8 @@
 //! The tank: a rectangular water volume whose walls, floor and lid are fixed colliders.
 
 use rapier3d_f64::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder};
-use tursiops_dynamics::DynamicsError;
-use tursiops_robot::Vec3;
+use tursiops_dynamics::{DynamicsError, State};
+use tursiops_robot::{Robot, Vec3};
 
 use crate::convert::v3;
 
@@ -46,6 +46,33 @@ impl Tank {
                     key: format!("tank centre {axis}"),
                     value: format!("{}", self.centre_m[i]),
                     reason: "must be finite".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that the robot fits around its start point: half a body length of water
+    /// between the start point and each side wall (a turning robot sweeps its length in
+    /// any horizontal direction), half the body's height to the floor and the lid.
+    pub(crate) fn holds(&self, robot: &Robot, start: &State) -> Result<(), DynamicsError> {
+        let p = start.position();
+        let length = robot.body_length_m();
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            let need = if i < 2 {
+                0.5 * length
+            } else {
+                0.5 * robot.body().height_m
+            };
+            let room = 0.5 * self.size_m[i] - (p[i] - self.centre_m[i]).abs();
+            if room < need {
+                return Err(DynamicsError::InvalidValue {
+                    key: format!("tank size {axis}"),
+                    value: format!("{} m", self.size_m[i]),
+                    reason: format!(
+                        "the robot ({length:.3} m long, {:.3} m high) does not fit: it needs {need:.3} m of water on each side of its start point along {axis}, and has {room:.3} m",
+                        robot.body().height_m
+                    ),
                 });
             }
         }

@@ -237,6 +237,8 @@ pub struct Robot {
     added_mass: AddedMass,
     head: Option<Head>,
     surfaces: Vec<Surface>,
+    /// The files read: the hydro file and its URDF (none for texts given directly).
+    files: Vec<PathBuf>,
     /// Identity of this description: unique per load, shared by clones (which cannot
     /// differ, as nothing of a robot changes after loading).
     id: u64,
@@ -303,6 +305,14 @@ impl Robot {
     #[must_use]
     pub fn source(&self) -> &str {
         &self.source
+    }
+
+    /// The files this description was read from by [`Robot::load`]: the hydro file and
+    /// the URDF it names. Empty for [`Robot::dolphin`] and [`Robot::from_strs`]. A tool
+    /// that writes files can refuse to write over them.
+    #[must_use]
+    pub fn files(&self) -> &[PathBuf] {
+        &self.files
     }
 
     /// Links in topological order: the root (the body) first, every parent before its

@@ -29,6 +29,10 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         options: RapierOptions,
         start: &State,
     ) -> Result<Self, DynamicsError> {
+        if let Some(tank) = &options.tank {
+            tank.validate()?;
+            tank.holds(robot, start)?;
+        }
         Self::build(robot, model, gait, options, start, 0.0)
     }
 

@@ -110,13 +110,15 @@ impl Robot {
         };
         let urdf_text = read(&urdf_path)?;
         let hydro_text = read(&hydro_path)?;
-        Robot::from_strs(
+        let mut robot = Robot::from_strs(
             &urdf_text,
             &urdf_path,
             &hydro_text,
             &hydro_path,
             &hydro_path.display().to_string(),
-        )
+        )?;
+        robot.files = vec![hydro_path, urdf_path];
+        Ok(robot)
     }
 
     /// Builds a robot from the texts of its URDF and hydro file; the paths only label errors.
@@ -247,6 +249,7 @@ impl Robot {
             added_mass,
             head,
             surfaces,
+            files: Vec::new(),
             id: NEXT_ROBOT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         };
         // The body frame must sit at the composite centre of mass (DESIGN.md): the
