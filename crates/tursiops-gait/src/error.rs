@@ -14,7 +14,8 @@ pub enum GaitError {
     },
     /// A commanded angle lies beyond the URDF joint limit.
     #[error(
-        "joint `{joint}`: {what} of {value_deg:.3} deg is beyond the joint limit [{lower_deg:.3}, {upper_deg:.3}] deg"
+        "joint `{joint}`: {what} of {} deg is beyond the joint limit [{lower_deg:.3}, {upper_deg:.3}] deg",
+        three_places(*.value_deg)
     )]
     BeyondLimit {
         /// The joint.
@@ -46,4 +47,13 @@ pub enum GaitError {
         /// The robot.
         robot: String,
     },
+}
+
+/// `v` to three decimals, or in exponent form when that would be a string of digits.
+fn three_places(v: f64) -> String {
+    if v.is_finite() && v.abs() >= 1e7 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.3}")
+    }
 }

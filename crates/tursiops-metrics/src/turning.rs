@@ -198,7 +198,7 @@ pub fn turning_metrics(
     let cycles_f = (span / opts.period_s + 1e-9).floor();
     if cycles_f > n as f64 {
         return Err(MetricsError::Input(format!(
-            "period {} s is shorter than the mean sampling interval ({:.3e} s): fewer than one sample per cycle",
+            "period {:e} s is shorter than the mean sampling interval ({:.3e} s): fewer than one sample per cycle",
             opts.period_s,
             span / (n - 1) as f64
         )));
