@@ -18,6 +18,10 @@ mod geometry;
 mod kinematics;
 mod robot;
 mod spec;
+/// Random text mutations for the fuzz tests (shared with the workspace's tests).
+#[cfg(test)]
+#[path = "../../../tests/support/mutation.rs"]
+mod test_mutation;
 
 pub use error::RobotError;
 pub use geometry::{CollisionShape, GeometrySummary};

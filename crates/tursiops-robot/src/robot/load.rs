@@ -129,10 +129,15 @@ impl Robot {
         hydro_path: &Path,
         source: &str,
     ) -> Result<Robot, RobotError> {
-        let urdf_robot = urdf_rs::read_from_string(urdf).map_err(|e| RobotError::Urdf {
-            path: urdf_path.to_path_buf(),
-            message: e.to_string().replace('\n', " ").trim().to_string(),
-        })?;
+        // The one-pass reader takes the common subset; everything else, errors included,
+        // is urdf-rs's.
+        let urdf_robot = match super::urdf_fast::read(urdf) {
+            Some(r) => r,
+            None => urdf_rs::read_from_string(urdf).map_err(|e| RobotError::Urdf {
+                path: urdf_path.to_path_buf(),
+                message: e.to_string().replace('\n', " ").trim().to_string(),
+            })?,
+        };
         let file: HydroFile = toml::from_str(hydro).map_err(|e| RobotError::Toml {
             path: hydro_path.to_path_buf(),
             message: e.to_string().replace('\n', " ").trim().to_string(),
