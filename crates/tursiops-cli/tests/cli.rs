@@ -731,3 +731,26 @@ fn a_terminated_run_leaves_no_temporary_file() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A trajectory saved by a spreadsheet program starts with a UTF-8 byte-order mark.
+#[test]
+fn analyze_reads_a_csv_that_starts_with_a_byte_order_mark() {
+    let dir = scratch("bom");
+    let csv = dir.join("bom.csv");
+    let mut text = String::from("\u{feff}t_s,x_m,y_m\n");
+    for i in 0..=40 {
+        let t = f64::from(i) * 0.1;
+        text.push_str(&format!("{t},{},0\n", 0.3 * t));
+    }
+    std::fs::write(&csv, text).unwrap();
+    let v = json(&[
+        "analyze",
+        "--trajectory",
+        csv.to_str().unwrap(),
+        "--period",
+        "1",
+        "--json",
+    ]);
+    assert!((v["speed_m_s"].as_f64().unwrap() - 0.3).abs() < 1e-9, "{v}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
