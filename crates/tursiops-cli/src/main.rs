@@ -64,7 +64,6 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    output::remove_temporaries_on_signal();
     match commands::run(cli) {
         Ok(code) => code,
         // The reader went away (`| head`): nothing more to say, and not a failure.

@@ -36,17 +36,22 @@ pub struct RunRecord {
 /// Temporary files being written, removed by the signal handler on SIGINT or SIGTERM.
 static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Installs the handler that removes any temporary output on SIGINT, SIGTERM or SIGHUP
-/// and exits with status 130, so that an interrupted run leaves nothing half-written.
-pub fn remove_temporaries_on_signal() {
-    // A second installation (tests) or a platform without signals: nothing to undo.
-    let _ = ctrlc::set_handler(|| {
-        if let Ok(files) = TEMPORARY.lock() {
-            for f in files.iter() {
-                let _ = std::fs::remove_file(f);
+/// Installs, once, the handler that removes any temporary output on SIGINT, SIGTERM or
+/// SIGHUP and exits with status 130, so that an interrupted write leaves nothing
+/// half-written. Called before the first temporary file exists; a command that writes no
+/// file starts no handler thread.
+fn remove_temporaries_on_signal() {
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(|| {
+        // A platform without signals: nothing to undo.
+        let _ = ctrlc::set_handler(|| {
+            if let Ok(files) = TEMPORARY.lock() {
+                for f in files.iter() {
+                    let _ = std::fs::remove_file(f);
+                }
             }
-        }
-        std::process::exit(130);
+            std::process::exit(130);
+        });
     });
 }
 
@@ -125,6 +130,7 @@ pub fn write_atomic_with(
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_else(|| "out".into());
     let tmp = folder(path).join(format!(".{name}.tmp{}", std::process::id()));
+    remove_temporaries_on_signal();
     if let Ok(mut files) = TEMPORARY.lock() {
         files.push(tmp.clone());
     }

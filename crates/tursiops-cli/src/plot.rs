@@ -14,7 +14,8 @@ use crate::case::case;
 use crate::output::{check_output, write_atomic};
 use crate::sweep::{Swept, list_cases, run_all};
 
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+/// A plotters error as this tool's one-line error.
+pub fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow::anyhow!("drawing failed: {e:?}")
 }
 

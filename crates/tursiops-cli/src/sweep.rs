@@ -420,10 +420,13 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
     };
     let work = |i: usize| -> (Case, Result<RunRecord, anyhow::Error>) {
         let c = make(i);
-        let r = c
-            .check("pectoral_frequency_hz")
-            .and_then(|()| c.run())
-            .map(|r| c.record(&r));
+        // List cases were all checked by `case()` before the sweep; a file's are checked
+        // here, so that a bad row gives an error row and not the end of the sweep.
+        let checked = match &file_cases {
+            Some(_) => c.check("pectoral_frequency_hz"),
+            None => Ok(()),
+        };
+        let r = checked.and_then(|()| c.run()).map(|r| c.record(&r));
         (c, r)
     };
     let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());

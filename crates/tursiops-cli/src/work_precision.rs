@@ -13,6 +13,7 @@ use tursiops::{GaitParams, Pattern, Simulation};
 use crate::args::{BenchArgs, IntegratorArg};
 use crate::case::load_model_spec;
 use crate::output::{check_output, write_atomic};
+use crate::plot::err;
 
 /// The default ladders: coarse to fine, each rung half the step (or a tenth of the
 /// tolerance) of the one before.
@@ -202,10 +203,6 @@ pub fn work_precision(a: &BenchArgs) -> anyhow::Result<ExitCode> {
         None => outln!("no rung came within 1 mm of the reference's final position"),
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow::anyhow!("drawing failed: {e:?}")
 }
 
 /// Error against cost, log-log, one line per integrator with its observed order.
