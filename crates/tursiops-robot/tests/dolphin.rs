@@ -392,3 +392,88 @@ fn flapping_an_upright_fin_sweeps_it_front_and_back() {
         "level fin flaps up and down: {v:?}"
     );
 }
+
+/// The dolphin's URDF with `n` extra fixed links, either all on the body (a star) or each
+/// on the one before (a chain), every one at the body's origin so the centre of mass stays.
+fn extended_urdf(n: usize, chain: bool, name: impl Fn(usize) -> String) -> String {
+    let urdf = include_str!("../../../robots/dolphin.urdf");
+    let (head, _) = urdf.rsplit_once("</robot>").expect("a robot element");
+    let mut s = head.to_string();
+    for i in 0..n {
+        let parent = if chain && i > 0 {
+            name(i - 1)
+        } else {
+            "body".to_string()
+        };
+        let child = name(i);
+        s.push_str(&format!(
+            "<link name=\"{child}\"><inertial><mass value=\"0.001\"/><inertia ixx=\"1e-9\" ixy=\"0\" ixz=\"0\" iyy=\"1e-9\" iyz=\"0\" izz=\"1e-9\"/></inertial></link>\
+             <joint name=\"j{i}\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{child}\"/></joint>\n"
+        ));
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
+fn load_text(urdf: &str) -> Result<Robot, RobotError> {
+    Robot::from_strs(
+        urdf,
+        Path::new("big.urdf"),
+        include_str!("../../../robots/dolphin.hydro.toml"),
+        Path::new("big.hydro.toml"),
+        "test",
+    )
+}
+
+#[test]
+fn large_urdfs_load_as_a_tree_whether_wide_or_deep() {
+    let n = 20_000;
+    for chain in [false, true] {
+        let r = load_text(&extended_urdf(n, chain, |i| format!("x{i}"))).expect("loads");
+        assert_eq!(r.links().len(), 8 + n);
+        assert_eq!(r.joints().len(), 7 + n);
+        let rb = r.rigid_body();
+        assert!((rb.mass_kg - (15.020 + 0.001 * n as f64)).abs() < 1e-6);
+        // Every joint joins the links its URDF names, each link after its parent.
+        let index: std::collections::HashMap<&str, usize> = r
+            .links()
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.name.as_str(), i))
+            .collect();
+        let link = |name: &str| index[name];
+        let mut extra = 0;
+        for (i, j) in r.joints().iter().enumerate() {
+            // The added joints, `j<k>`, among the dolphin's own (stored in link order).
+            let Some(k) = j
+                .name
+                .strip_prefix('j')
+                .and_then(|k| k.parse::<usize>().ok())
+            else {
+                continue;
+            };
+            extra += 1;
+            let parent = if chain && k > 0 {
+                format!("x{}", k - 1)
+            } else {
+                "body".into()
+            };
+            assert_eq!(j.parent.0, link(&parent), "joint {i} {}", j.name);
+            assert_eq!(j.child.0, link(&format!("x{k}")), "joint {i} {}", j.name);
+            assert!(j.parent.0 < j.child.0);
+        }
+        assert_eq!(extra, n);
+    }
+}
+
+#[test]
+fn names_with_entities_or_repeated_are_read_and_refused_as_urdf_rs_would() {
+    // Entities in names leave the one-pass reader's borrowed path: the name is unescaped.
+    let r = load_text(&extended_urdf(3, false, |i| format!("x&amp;{i}"))).expect("loads");
+    assert!(r.link_id("x&2").is_some());
+    // A link defined twice is an error naming it.
+    let e = load_text(&extended_urdf(3, false, |_| "twin".to_string()))
+        .expect_err("a repeated link is refused")
+        .to_string();
+    assert!(e.contains("twin") && e.contains("big.urdf"), "{e}");
+}

@@ -10,6 +10,7 @@ use crate::error::RobotError;
 use crate::spec::{HydroFile, RoleSpec, SideSpec};
 use crate::{Mat3, Vec3};
 
+use super::urdf_fast::Description;
 use super::{
     AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, NEXT_ROBOT_ID,
     Robot, Side, Surface, SurfaceRole,
@@ -131,29 +132,30 @@ impl Robot {
     ) -> Result<Robot, RobotError> {
         // The one-pass reader takes the common subset; everything else, errors included,
         // is urdf-rs's.
-        let urdf_robot = match super::urdf_fast::read(urdf) {
-            Some(r) => r,
-            None => urdf_rs::read_from_string(urdf).map_err(|e| RobotError::Urdf {
-                path: urdf_path.to_path_buf(),
-                message: e.to_string().replace('\n', " ").trim().to_string(),
-            })?,
+        let description = match super::urdf_fast::read(urdf) {
+            Some(d) => d,
+            None => Description::from_urdf_rs(urdf_rs::read_from_string(urdf).map_err(|e| {
+                RobotError::Urdf {
+                    path: urdf_path.to_path_buf(),
+                    message: e.to_string().replace('\n', " ").trim().to_string(),
+                }
+            })?),
         };
         let file: HydroFile = toml::from_str(hydro).map_err(|e| RobotError::Toml {
             path: hydro_path.to_path_buf(),
             message: e.to_string().replace('\n', " ").trim().to_string(),
         })?;
-        let (links, joints) = build_tree(&urdf_robot, urdf_path)?;
-        let index: HashMap<&str, LinkId> = links
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (l.name.as_str(), LinkId(i)))
-            .collect();
+        let robot_name = description.name.to_string();
+        let (links, joints) = build_tree(description, urdf_path)?;
         let hp = hydro_path;
         let urdf_name = urdf_path.display().to_string();
+        // A handful of names from the hydro file: a scan is cheaper than an index of
+        // every link.
         let find = |key: &str, name: &str| {
-            index
-                .get(name)
-                .copied()
+            links
+                .iter()
+                .position(|l| l.name == name)
+                .map(LinkId)
                 .ok_or_else(|| RobotError::MissingLink {
                     path: hp.to_path_buf(),
                     key: key.to_string(),
@@ -245,7 +247,7 @@ impl Robot {
             });
         }
         let robot = Robot {
-            name: urdf_robot.name.clone(),
+            name: robot_name,
             source: source.to_string(),
             links,
             joints,
@@ -281,7 +283,7 @@ impl Robot {
     }
 }
 
-fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joint>), RobotError> {
+fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joint>), RobotError> {
     let structure = |message: String| RobotError::Structure {
         path: path.to_path_buf(),
         message,
@@ -289,13 +291,15 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
     if robot.links.is_empty() {
         return Err(structure("the URDF has no links".into()));
     }
-    let mut name_index: HashMap<&str, usize> = HashMap::new();
+    let mut name_index: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
     for (i, l) in robot.links.iter().enumerate() {
-        if name_index.insert(l.name.as_str(), i).is_some() {
+        if name_index.insert(l.name.as_ref(), i).is_some() {
             return Err(structure(format!("link `{}` is defined twice", l.name)));
         }
     }
-    // Parent joint of every URDF link.
+    // The parent and child link of every joint (each name looked up once), and the parent
+    // joint of every URDF link.
+    let mut ends: Vec<(usize, usize)> = Vec::with_capacity(robot.joints.len());
     let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
     for (ji, j) in robot.joints.iter().enumerate() {
         let missing = |which: &str, name: &str| {
@@ -305,25 +309,27 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
             ))
         };
         let c = *name_index
-            .get(j.child.link.as_str())
-            .ok_or_else(|| missing("child", &j.child.link))?;
-        if !name_index.contains_key(j.parent.link.as_str()) {
-            return Err(missing("parent", &j.parent.link));
-        }
+            .get(j.child.as_ref())
+            .ok_or_else(|| missing("child", &j.child))?;
+        let p = *name_index
+            .get(j.parent.as_ref())
+            .ok_or_else(|| missing("parent", &j.parent))?;
         if parent_of[c].replace(ji).is_some() {
             return Err(structure(format!(
                 "link `{}` has more than one parent joint",
-                j.child.link
+                j.child
             )));
         }
+        ends.push((p, c));
     }
+    drop(name_index);
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&i| parent_of[i].is_none())
         .collect();
     if roots.len() != 1 {
         let names: Vec<&str> = roots
             .iter()
-            .map(|&i| robot.links[i].name.as_str())
+            .map(|&i| robot.links[i].name.as_ref())
             .collect();
         return Err(structure(format!(
             "the URDF must be one tree with one root link; roots found: {names:?}"
@@ -331,13 +337,8 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
     }
     // The child links of every link, in the joints' order: one pass over the joints.
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
-    for j in &robot.joints {
-        if let (Some(&p), Some(&c)) = (
-            name_index.get(j.parent.link.as_str()),
-            name_index.get(j.child.link.as_str()),
-        ) {
-            children[p].push(c);
-        }
+    for &(p, c) in &ends {
+        children[p].push(c);
     }
     // Breadth-first order from the root, each link once (linear in links and joints).
     let mut order = vec![roots[0]];
@@ -353,14 +354,24 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
         }
         k += 1;
     }
+    drop(children);
     if order.len() != robot.links.len() {
         return Err(structure("the joints form a cycle".into()));
     }
-    let new_index: HashMap<usize, usize> = order.iter().enumerate().map(|(n, &o)| (o, n)).collect();
+    let Description {
+        links: mut urdf_links,
+        joints: mut urdf_joints,
+        ..
+    } = robot;
+    // The position of every URDF link in the breadth-first order.
+    let mut new_index = vec![0usize; order.len()];
+    for (n, &o) in order.iter().enumerate() {
+        new_index[o] = n;
+    }
     let mut links = Vec::with_capacity(order.len());
-    let mut joints = Vec::with_capacity(robot.joints.len());
+    let mut joints = Vec::with_capacity(urdf_joints.len());
     for &o in &order {
-        let l = &robot.links[o];
+        let l = &mut urdf_links[o];
         let key = |a: &str| format!("link `{}` {a}", l.name);
         let m = l.inertial.mass.value;
         if !(m.is_finite() && m >= 0.0) {
@@ -406,11 +417,11 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
         // Joints are stored in link order, so this link's parent joint is the next one.
         let parent_joint = parent_of[o].map(|_| JointId(joints.len()));
         if let Some(ji) = parent_of[o] {
-            let j = &robot.joints[ji];
+            let j = &mut urdf_joints[ji];
             let jkey = |a: &str| format!("joint `{}` {a}", j.name);
             let kind = match j.joint_type {
                 urdf_rs::JointType::Revolute => {
-                    let (lo, hi) = (j.limit.lower, j.limit.upper);
+                    let (lo, hi) = (j.lower, j.upper);
                     if !(lo.is_finite() && hi.is_finite()) || lo > hi {
                         return Err(RobotError::InvalidValue {
                             path: path.to_path_buf(),
@@ -448,24 +459,23 @@ fn build_tree(robot: &urdf_rs::Robot, path: &Path) -> Result<(Vec<Link>, Vec<Joi
                 }
             }
             joints.push(Joint {
-                name: j.name.clone(),
+                name: std::mem::take(&mut j.name).into_owned(),
                 kind,
-                parent: LinkId(new_index[&name_index[j.parent.link.as_str()]]),
-                child: LinkId(new_index[&o]),
+                parent: LinkId(new_index[ends[ji].0]),
+                child: LinkId(new_index[o]),
                 origin: pose(&j.origin),
                 axis: Unit::new_normalize(axis),
             });
         }
         links.push(Link {
-            name: l.name.clone(),
+            name: std::mem::take(&mut l.name).into_owned(),
             mass_kg: m,
             com_m: origin.translation.vector,
             inertia_kg_m2: inertia,
             parent_joint,
-            collision: l
-                .collision
-                .iter()
-                .map(|c| (pose(&c.origin), c.geometry.clone()))
+            collision: std::mem::take(&mut l.collision)
+                .into_iter()
+                .map(|(origin, geometry)| (pose(&origin), geometry))
                 .collect(),
         });
     }

@@ -1,4 +1,5 @@
-//! A one-pass reader for the common subset of URDF 1.0 into urdf-rs's types.
+//! A one-pass reader for the common subset of URDF 1.0, and the description both readers
+//! give the tree builder.
 //!
 //! urdf-rs reads a file three times (a RustyXML tree, its re-serialisation, then
 //! serde-xml-rs), about 200 us per link: a 100k-link description took 22 s. This reader
@@ -9,13 +10,82 @@
 //! required value. The caller then reads the file with urdf-rs, so every file gets
 //! urdf-rs's result and errors; this reader only makes the common case fast. Where it
 //! accepts a file it gives what urdf-rs gives (tested on the shipped robots and on
-//! mutations of them, `tests/urdf_reader.rs`).
+//! mutations of them, below).
+//!
+//! Both give a [`Description`]: the parts of urdf-rs's robot that tursiops reads, with
+//! names borrowed from the text where it holds them verbatim, so that a large file costs
+//! no allocation per name.
 
 use std::borrow::Cow;
 
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
 use urdf_rs as u;
+
+/// A robot description as the tree builder needs it.
+#[derive(Debug)]
+pub(crate) struct Description<'a> {
+    pub(crate) name: Cow<'a, str>,
+    pub(crate) links: Vec<LinkDescription<'a>>,
+    pub(crate) joints: Vec<JointDescription<'a>>,
+}
+
+/// A link: its name, inertia and collision shapes.
+#[derive(Debug)]
+pub(crate) struct LinkDescription<'a> {
+    pub(crate) name: Cow<'a, str>,
+    pub(crate) inertial: u::Inertial,
+    pub(crate) collision: Vec<(u::Pose, u::Geometry)>,
+}
+
+/// A joint: its name, type, placement, axis, limits and the links it joins.
+#[derive(Debug)]
+pub(crate) struct JointDescription<'a> {
+    pub(crate) name: Cow<'a, str>,
+    pub(crate) joint_type: u::JointType,
+    pub(crate) origin: u::Pose,
+    pub(crate) parent: Cow<'a, str>,
+    pub(crate) child: Cow<'a, str>,
+    pub(crate) axis: u::Axis,
+    pub(crate) lower: f64,
+    pub(crate) upper: f64,
+}
+
+impl Description<'static> {
+    /// The parts of urdf-rs's robot that tursiops reads.
+    pub(crate) fn from_urdf_rs(r: u::Robot) -> Self {
+        Description {
+            name: Cow::Owned(r.name),
+            links: r
+                .links
+                .into_iter()
+                .map(|l| LinkDescription {
+                    name: Cow::Owned(l.name),
+                    inertial: l.inertial,
+                    collision: l
+                        .collision
+                        .into_iter()
+                        .map(|c| (c.origin, c.geometry))
+                        .collect(),
+                })
+                .collect(),
+            joints: r
+                .joints
+                .into_iter()
+                .map(|j| JointDescription {
+                    name: Cow::Owned(j.name),
+                    joint_type: j.joint_type,
+                    origin: j.origin,
+                    parent: Cow::Owned(j.parent.link),
+                    child: Cow::Owned(j.child.link),
+                    axis: j.axis,
+                    lower: j.limit.lower,
+                    upper: j.limit.upper,
+                })
+                .collect(),
+        }
+    }
+}
 
 /// The values of the attributes `allowed` names, in its order, or `None` when any
 /// attribute is malformed, repeated or not allowed. No allocation unless a value holds an
@@ -25,7 +95,9 @@ fn attributes<'e, const N: usize>(
     allowed: [&str; N],
 ) -> Option<[Option<Cow<'e, str>>; N]> {
     let mut out: [Option<Cow<'e, str>>; N] = std::array::from_fn(|_| None);
-    for a in e.attributes() {
+    // quick-xml's duplicate check keeps a vector of keys (an allocation per element);
+    // `allowed` catches a repeat itself.
+    for a in e.attributes().with_checks(false) {
         let a = a.ok()?;
         let i = allowed
             .iter()
@@ -39,6 +111,22 @@ fn attributes<'e, const N: usize>(
         });
     }
     Some(out)
+}
+
+/// `value` with the lifetime of `text` when it is a verbatim slice of it (an attribute of
+/// a reader over `text` without entities), else a copy.
+fn in_text<'a>(text: &'a str, value: Cow<'_, str>) -> Cow<'a, str> {
+    if let Cow::Borrowed(v) = &value {
+        let start = (v.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
+        if let Some(slice) = start
+            .checked_add(v.len())
+            .and_then(|end| text.get(start..end))
+            .filter(|slice| slice.as_ptr() == v.as_ptr())
+        {
+            return Cow::Borrowed(slice);
+        }
+    }
+    Cow::Owned(value.into_owned())
 }
 
 /// A finite number, strictly.
@@ -68,6 +156,8 @@ fn well_formed_comment(c: &[u8]) -> bool {
 
 struct Parser<'a> {
     reader: Reader<&'a [u8]>,
+    /// The whole text: names are borrowed from it, and its tags size the vectors.
+    text: &'a str,
 }
 
 /// One element of the subset: an empty element, or a start whose children follow.
@@ -104,7 +194,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn robot(&mut self) -> Option<u::Robot> {
+    fn robot(&mut self) -> Option<Description<'a>> {
         // The prologue: an XML declaration and comments.
         let start = loop {
             match self.reader.read_event().ok()? {
@@ -116,12 +206,20 @@ impl<'a> Parser<'a> {
             }
         };
         let [name] = attributes(&start, ["name"])?;
-        let mut robot = u::Robot {
-            name: name?.into_owned(),
-            version: None,
-            links: Vec::new(),
-            joints: Vec::new(),
-            materials: Vec::new(),
+        // Room for every link and joint at once: growing vectors of these large structs
+        // copies them over and over.
+        // The counts are a hint, capped so that a text of bare tags reserves no more than
+        // a few times its own size.
+        let text = self.text;
+        let hint = |tag: &str| {
+            memchr::memmem::find_iter(text.as_bytes(), tag)
+                .count()
+                .min(text.len() / 64 + 16)
+        };
+        let mut robot = Description {
+            name: in_text(text, name?),
+            links: Vec::with_capacity(hint("<link")),
+            joints: Vec::with_capacity(hint("<joint")),
         };
         loop {
             match self.next()? {
@@ -149,12 +247,11 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn link(&mut self, e: &BytesStart<'_>, has_children: bool) -> Option<u::Link> {
+    fn link(&mut self, e: &BytesStart<'a>, has_children: bool) -> Option<LinkDescription<'a>> {
         let [name] = attributes(e, ["name"])?;
-        let mut link = u::Link {
-            name: name?.into_owned(),
+        let mut link = LinkDescription {
+            name: in_text(self.text, name?),
             inertial: u::Inertial::default(),
-            visual: Vec::new(),
             collision: Vec::new(),
         };
         if !has_children {
@@ -212,7 +309,7 @@ impl<'a> Parser<'a> {
         })
     }
 
-    fn collision(&mut self) -> Option<u::Collision> {
+    fn collision(&mut self) -> Option<(u::Pose, u::Geometry)> {
         let (mut origin, mut geometry) = (None, None);
         loop {
             match self.next()? {
@@ -256,14 +353,10 @@ impl<'a> Parser<'a> {
                 _ => return None,
             }
         }
-        Some(u::Collision {
-            name: None,
-            origin: origin.unwrap_or_default(),
-            geometry: geometry?,
-        })
+        Some((origin.unwrap_or_default(), geometry?))
     }
 
-    fn joint(&mut self, e: &BytesStart<'_>) -> Option<u::Joint> {
+    fn joint(&mut self, e: &BytesStart<'a>) -> Option<JointDescription<'a>> {
         let [name, kind] = attributes(e, ["name", "type"])?;
         let joint_type = match kind?.as_ref() {
             "revolute" => u::JointType::Revolute,
@@ -275,14 +368,13 @@ impl<'a> Parser<'a> {
             "spherical" => u::JointType::Spherical,
             _ => return None,
         };
-        let name = name?.into_owned();
+        let text = self.text;
+        let name = in_text(text, name?);
         let (mut origin, mut parent, mut child, mut axis, mut limit) =
             (None, None, None, None, None);
-        let link_name = |c: &BytesStart<'_>| -> Option<u::LinkName> {
+        let link_name = |c: &BytesStart<'a>| -> Option<Cow<'a, str>> {
             let [link] = attributes(c, ["link"])?;
-            Some(u::LinkName {
-                link: link?.into_owned(),
-            })
+            Some(in_text(text, link?))
         };
         self.empty_children(|c| {
             match c.name().as_ref() {
@@ -309,35 +401,45 @@ impl<'a> Parser<'a> {
             }
             Some(())
         })?;
-        Some(u::Joint {
+        let limit: u::JointLimit = limit.unwrap_or_default();
+        Some(JointDescription {
             name,
             joint_type,
             origin: origin.unwrap_or_default(),
             parent: parent?,
             child: child?,
             axis: axis.unwrap_or_default(),
-            limit: limit.unwrap_or_default(),
-            calibration: None,
-            dynamics: None,
-            mimic: None,
-            safety_controller: None,
+            lower: limit.lower,
+            upper: limit.upper,
         })
     }
 }
 
 /// The robot of `text` when it lies in the subset this reader takes; `None` otherwise
 /// (read it with urdf-rs).
-pub(crate) fn read(text: &str) -> Option<u::Robot> {
+pub(crate) fn read(text: &str) -> Option<Description<'_>> {
     // Characters XML 1.0 does not allow (controls other than tab and line ends, and the
     // non-characters U+FFFE, U+FFFF): urdf-rs refuses them.
-    if text.chars().any(|c| {
-        (c < ' ' && !matches!(c, '\t' | '\n' | '\r')) || matches!(c, '\u{fffe}' | '\u{ffff}')
-    }) {
-        return None;
+    // Bytewise: a control is one byte below 0x20, and U+FFFE and U+FFFF are EF BF BE and
+    // EF BF BF in UTF-8 (a byte 0xEF starts nothing else that ends in BF BE or BF BF).
+    // A branch-free scan of 64-byte blocks for either first; the exact test only where
+    // one is found.
+    let b = text.as_bytes();
+    let suspect = |c: u8| (c < 0x20 && !matches!(c, 0x09 | 0x0a | 0x0d)) | (c == 0xef);
+    let forbidden = |i: usize| match b[i] {
+        0xef => b.get(i + 1) == Some(&0xbf) && matches!(b.get(i + 2), Some(0xbe | 0xbf)),
+        c => suspect(c),
+    };
+    for (k, block) in b.chunks(64).enumerate() {
+        if block.iter().fold(false, |any, &c| any | suspect(c))
+            && (k * 64..k * 64 + block.len()).any(forbidden)
+        {
+            return None;
+        }
     }
     let mut reader = Reader::from_str(text);
     reader.config_mut().check_end_names = true;
-    Parser { reader }.robot()
+    Parser { reader, text }.robot()
 }
 
 #[cfg(test)]
@@ -355,7 +457,9 @@ mod tests {
         match super::read(text) {
             None => true,
             Some(fast) => match urdf_rs::read_from_string(text) {
-                Ok(slow) => format!("{fast:?}") == format!("{slow:?}"),
+                Ok(slow) => {
+                    format!("{fast:?}") == format!("{:?}", super::Description::from_urdf_rs(slow))
+                }
                 Err(_) => false,
             },
         }
@@ -384,9 +488,18 @@ mod tests {
             "<robot><link name=\"a\"/></robot>",
             "<robot name=\"r\"><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/></joint></robot>",
             "<robot name=\"r\"><joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 x 1\"/></joint></robot>",
+            "<robot name=\"r\u{1}\"><link name=\"a\"/></robot>",
+            "<robot name=\"r\u{fffe}\"><link name=\"a\"/></robot>",
+            "<robot name=\"r\u{ffff}\"><link name=\"a\"/></robot>",
         ];
         for text in outside {
             assert!(super::read(text).is_none(), "{text}");
+        }
+        // Characters whose UTF-8 starts with the same byte as U+FFFE are allowed.
+        for name in ["r\u{fffd}", "r\u{f000}", "r\u{effe}", "tab\there"] {
+            let text = format!("<robot name=\"{name}\"><link name=\"a\"/></robot>");
+            assert!(super::read(&text).is_some(), "{text}");
+            assert!(agrees(&text), "{text}");
         }
     }
 
