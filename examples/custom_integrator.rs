@@ -4,7 +4,14 @@
 //! the classical RK4 on the standard turning case, both against the same Dormand-Prince
 //! reference.
 //!
-//! Run with `cargo run --release --example custom_integrator`.
+//! Run with `cargo run --release --example custom_integrator`. With `-- --rows FILE` it
+//! also writes the 3/8 rule's rungs as JSON lines, which the command-line tool draws on
+//! its own diagram beside the built-in integrators:
+//!
+//! ```sh
+//! cargo run --release --example custom_integrator -- --rows rk38.jsonl
+//! tursiops bench --work-precision --add-rows rk38.jsonl --svg work-precision.svg
+//! ```
 
 use tursiops::dynamics::{Integrator, OdeSystem, StateVector, finish_step};
 use tursiops::work_precision::{Ladder, Rung, WorkPrecision, observed_order};
@@ -48,15 +55,38 @@ pub fn ladders(
     make: &dyn Fn() -> Result<Simulation, tursiops::Error>,
     steps: &[f64],
 ) -> Result<(Vec<Rung>, Vec<Rung>), tursiops::Error> {
+    let (custom, rk4, _) = ladders_and_rows(make, steps)?;
+    Ok((custom, rk4))
+}
+
+/// [`ladders`], and the custom ladder's rungs as JSON lines for `tursiops bench
+/// --work-precision --add-rows`.
+pub fn ladders_and_rows(
+    make: &dyn Fn() -> Result<Simulation, tursiops::Error>,
+    steps: &[f64],
+) -> Result<(Vec<Rung>, Vec<Rung>, String), tursiops::Error> {
     let wp = WorkPrecision::new(make)?;
     let custom = wp.custom_ladder("rk-3/8", steps, &mut |sim| sim.run_with(&mut ThreeEighths))?;
     let rk4 = wp.ladder(&Ladder::rk4(steps))?;
-    Ok((custom, rk4))
+    let rows: String = custom.iter().map(|r| wp.json_line(r) + "\n").collect();
+    Ok((custom, rk4, rows))
 }
 
 #[allow(dead_code)] // the test suite includes this file as a module
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let (custom, rk4) = ladders(&|| standard_case(60.0), &[0.04, 0.02, 0.01, 0.005, 0.0025])?;
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let rows_path = match args.as_slice() {
+        [] => None,
+        [flag, path] if flag == "--rows" => Some(path.clone()),
+        _ => return Err("usage: custom_integrator [--rows FILE]".into()),
+    };
+    // The command-line tool's RK4 ladder.
+    let steps = [0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125];
+    let (custom, rk4, rows) = ladders_and_rows(&|| standard_case(60.0), &steps)?;
+    if let Some(path) = rows_path {
+        std::fs::write(&path, rows).map_err(|e| format!("{path}: {e}"))?;
+        eprintln!("wrote {path}");
+    }
     println!(
         "{:<8} {:>8} {:>12} {:>16}",
         "method", "dt_s", "evaluations", "position_err_m"

@@ -262,6 +262,65 @@ impl<'m> WorkPrecision<'m> {
     }
 }
 
+impl WorkPrecision<'_> {
+    /// One rung as a line of JSON, the row format of `tursiops bench --work-precision
+    /// --json` plus the reference's final position, `reference_final_position_m`, by which
+    /// `tursiops bench --work-precision --add-rows FILE` checks that the rows were measured
+    /// on its own case before it draws them beside its ladders. Non-finite numbers are
+    /// written as `null`.
+    ///
+    /// ```no_run
+    /// # fn main() -> Result<(), tursiops::Error> {
+    /// use tursiops::work_precision::WorkPrecision;
+    /// use tursiops::Simulation;
+    /// let make = || Simulation::dolphin().map(|s| s.duration_s(10.0));
+    /// let wp = WorkPrecision::new(&make)?;
+    /// let rungs = wp.custom_ladder("my-rk4", &[0.02, 0.01], &mut |sim| sim.run())?;
+    /// for r in &rungs {
+    ///     println!("{}", wp.json_line(r));
+    /// }
+    /// # Ok(())
+    /// # }
+    /// ```
+    #[must_use]
+    pub fn json_line(&self, rung: &Rung) -> String {
+        let num = |v: f64| {
+            if v.is_finite() {
+                format!("{v:?}")
+            } else {
+                "null".to_string()
+            }
+        };
+        let name: String = rung
+            .integrator
+            .chars()
+            .flat_map(|c| match c {
+                '"' => vec!['\\', '"'],
+                '\\' => vec!['\\', '\\'],
+                c if (c as u32) < 0x20 => format!("\\u{:04x}", c as u32).chars().collect(),
+                c => vec![c],
+            })
+            .collect();
+        let setting = match rung.setting {
+            Setting::Step(dt) => format!("\"dt_s\":{}", num(dt)),
+            Setting::Tolerance(t) => format!("\"rtol\":{}", num(t)),
+        };
+        let p = self.reference.final_state.position();
+        format!(
+            "{{\"integrator\":\"{name}\",{setting},\"steps\":{},\"evaluations\":{},\"seconds\":{},\"position_error_m\":{},\"heading_error_rad\":{},\"yaw_rate_rel_error\":{},\"reference_final_position_m\":[{},{},{}]}}",
+            rung.steps,
+            rung.evaluations,
+            num(rung.seconds),
+            num(rung.position_error_m),
+            num(rung.heading_error_rad),
+            num(rung.yaw_rate_rel_error),
+            num(p.x),
+            num(p.y),
+            num(p.z),
+        )
+    }
+}
+
 /// Steps between records so that a run of step `dt_s` records every `interval_s`.
 fn record_every(interval_s: f64, dt_s: f64) -> usize {
     let n = (interval_s / dt_s).round();

@@ -83,6 +83,11 @@ pub struct BenchArgs {
     /// Write the work-precision diagram (error against cost, log-log) as SVG.
     #[arg(long, value_name = "FILE", requires = "work_precision")]
     pub svg: Option<PathBuf>,
+    /// Rungs of other integrators to draw beside the built-in ones: JSON lines as the
+    /// library's `WorkPrecision::json_line` writes them (a user's integrator, see
+    /// examples/custom_integrator.rs), measured on this same case.
+    #[arg(long, value_name = "FILE", requires = "work_precision")]
+    pub add_rows: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

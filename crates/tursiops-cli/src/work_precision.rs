@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use plotters::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use tursiops::work_precision::{Ladder, Rung, Setting, WorkPrecision, observed_order};
 use tursiops::{GaitParams, Pattern, Simulation};
 
@@ -21,6 +21,106 @@ const RK4_STEPS: [f64; 6] = [0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125];
 const EULER_STEPS: [f64; 5] = [0.01, 0.005, 0.0025, 0.00125, 0.000625];
 const RAPIER_STEPS: [f64; 5] = [0.004, 0.002, 0.001, 0.0005, 0.00025];
 const DOPRI5_RTOLS: [f64; 6] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+
+/// One row of `--add-rows`: a rung of a user's integrator with the final position of the
+/// reference it was measured against.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AddedRow {
+    integrator: String,
+    dt_s: Option<f64>,
+    rtol: Option<f64>,
+    steps: usize,
+    evaluations: u64,
+    seconds: f64,
+    position_error_m: f64,
+    heading_error_rad: f64,
+    yaw_rate_rel_error: f64,
+    reference_final_position_m: [f64; 3],
+}
+
+/// The ladders of `--add-rows FILE`, in the order their names first appear, checked
+/// against this run's reference (`reference`, its final position) and the built-in
+/// ladders' names (`taken`).
+fn added_ladders(
+    path: &Path,
+    reference: [f64; 3],
+    taken: &[String],
+) -> anyhow::Result<Vec<(String, Vec<Rung>)>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("--add-rows {}: {e}", path.display()))?;
+    let mut ladders: Vec<(String, Vec<Rung>)> = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let at = || format!("--add-rows {}: line {}", path.display(), i + 1);
+        let row: AddedRow =
+            serde_json::from_str(line).map_err(|e| anyhow::anyhow!("{}: {e}", at()))?;
+        let setting = match (row.dt_s, row.rtol) {
+            (Some(dt), None) if dt.is_finite() && dt > 0.0 => Setting::Step(dt),
+            (None, Some(t)) if t.is_finite() && t > 0.0 => Setting::Tolerance(t),
+            _ => bail!("{}: needs one of dt_s and rtol, positive and finite", at()),
+        };
+        let name = row.integrator.trim();
+        if name.is_empty() || name.chars().any(char::is_control) {
+            bail!(
+                "{}: integrator {:?}: needs a printable name",
+                at(),
+                row.integrator
+            );
+        }
+        if taken.iter().any(|t| t == name) {
+            bail!(
+                "{}: integrator `{name}` is also one of this run's built-in ladders; give the added rows another name",
+                at()
+            );
+        }
+        for (key, v) in [
+            ("seconds", row.seconds),
+            ("position_error_m", row.position_error_m),
+            ("heading_error_rad", row.heading_error_rad),
+            ("yaw_rate_rel_error", row.yaw_rate_rel_error),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                bail!(
+                    "{}: {key} {}: must be finite and not negative",
+                    at(),
+                    crate::output::num(v)
+                );
+            }
+        }
+        let off = (0..3)
+            .map(|k| (row.reference_final_position_m[k] - reference[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if off.is_nan() || off > 1e-9 {
+            bail!(
+                "{}: measured against a reference that ends {} m from this run's: another case, model or duration",
+                at(),
+                crate::output::num(off)
+            );
+        }
+        let rung = Rung {
+            integrator: name.to_string(),
+            setting,
+            steps: row.steps,
+            evaluations: row.evaluations,
+            seconds: row.seconds,
+            position_error_m: row.position_error_m,
+            heading_error_rad: row.heading_error_rad,
+            yaw_rate_rel_error: row.yaw_rate_rel_error,
+        };
+        match ladders.iter_mut().find(|(n, _)| n == name) {
+            Some((_, rungs)) => rungs.push(rung),
+            None => ladders.push((name.to_string(), vec![rung])),
+        }
+    }
+    if ladders.is_empty() {
+        bail!("--add-rows {}: no rows", path.display());
+    }
+    Ok(ladders)
+}
 
 /// One JSON row.
 #[derive(Debug, Serialize)]
@@ -60,7 +160,8 @@ impl From<&Rung> for Row {
 
 pub fn work_precision(a: &BenchArgs) -> anyhow::Result<ExitCode> {
     if let Some(svg) = &a.svg {
-        check_output("--svg", svg, &[])?;
+        let inputs: Vec<&Path> = a.add_rows.iter().map(|p| p.as_path()).collect();
+        check_output("--svg", svg, &inputs)?;
     }
     if !(a.duration_s.is_finite() && a.duration_s >= 4.0) {
         bail!(
@@ -93,14 +194,26 @@ pub fn work_precision(a: &BenchArgs) -> anyhow::Result<ExitCode> {
     } else {
         a.integrators.clone()
     };
-    let mut ladders: Vec<(String, Vec<Rung>)> = Vec::new();
-    for which in chosen {
-        let ladder = match which {
+    let built_in: Vec<Ladder> = chosen
+        .iter()
+        .map(|which| match which {
             IntegratorArg::Rk4 => Ladder::rk4(&RK4_STEPS),
             IntegratorArg::Euler => Ladder::euler(&EULER_STEPS),
             IntegratorArg::Dopri5 => Ladder::dopri5(&DOPRI5_RTOLS),
             IntegratorArg::Rapier => Ladder::rapier(&RAPIER_STEPS),
-        };
+        })
+        .collect();
+    // The added rows are checked before the ladders run.
+    let added = match &a.add_rows {
+        Some(path) => {
+            let p = wp.reference().final_state.position();
+            let taken: Vec<String> = built_in.iter().map(|l| l.name.clone()).collect();
+            added_ladders(path, [p.x, p.y, p.z], &taken)?
+        }
+        None => Vec::new(),
+    };
+    let mut ladders: Vec<(String, Vec<Rung>)> = Vec::new();
+    for ladder in &built_in {
         if !a.json {
             eprintln!(
                 "tursiops: bench: {} ({} rungs)",
@@ -108,8 +221,9 @@ pub fn work_precision(a: &BenchArgs) -> anyhow::Result<ExitCode> {
                 ladder.settings.len()
             );
         }
-        ladders.push((ladder.name.clone(), wp.ladder(&ladder)?));
+        ladders.push((ladder.name.clone(), wp.ladder(ladder)?));
     }
+    ladders.extend(added);
     let orders: Vec<(String, Option<f64>)> = ladders
         .iter()
         .filter(|(_, rungs)| matches!(rungs.first().map(|r| r.setting), Some(Setting::Step(_))))

@@ -754,3 +754,90 @@ fn analyze_reads_a_csv_that_starts_with_a_byte_order_mark() {
     assert!((v["speed_m_s"].as_f64().unwrap() - 0.3).abs() < 1e-9, "{v}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn work_precision_draws_a_users_rows_beside_its_own_and_refuses_rows_of_another_case() {
+    use tursiops::work_precision::WorkPrecision;
+    use tursiops::{GaitParams, Pattern, Simulation};
+    // The command's case (Pattern IV, 1 Hz, head 30 deg) over `d` seconds.
+    let case = |d: f64| {
+        move || -> Result<Simulation, tursiops::Error> {
+            Ok(Simulation::dolphin()?
+                .gait(GaitParams {
+                    pattern: Pattern::HeadAndFins,
+                    pectoral_frequency_hz: 1.0,
+                    head_offset_rad: 30f64.to_radians(),
+                    ..GaitParams::default()
+                })
+                .duration_s(d))
+        }
+    };
+    let rows = |d: f64, name: &str| -> String {
+        let make = case(d);
+        let wp = WorkPrecision::new(&make).unwrap();
+        let rungs = wp
+            .custom_ladder(name, &[0.02, 0.01], &mut |s| s.run())
+            .unwrap();
+        rungs.iter().map(|r| wp.json_line(r) + "\n").collect()
+    };
+    let dir = std::env::temp_dir().join(format!("tursiops-wp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (mine, other, clash) = (
+        dir.join("mine.jsonl"),
+        dir.join("other.jsonl"),
+        dir.join("clash.jsonl"),
+    );
+    std::fs::write(&mine, rows(4.0, "my-rk4")).unwrap();
+    std::fs::write(&other, rows(5.0, "my-rk4")).unwrap();
+    std::fs::write(&clash, rows(4.0, "euler")).unwrap();
+    let svg = dir.join("wp.svg");
+    let base = [
+        "bench",
+        "--work-precision",
+        "--integrators",
+        "euler",
+        "--duration",
+        "4",
+        "--repeat",
+        "1",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let args = with(&[
+        "--json",
+        "--add-rows",
+        mine.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    let v = json(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let names: Vec<&str> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["integrator"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names.iter().filter(|n| **n == "my-rk4").count(),
+        2,
+        "{names:?}"
+    );
+    assert_eq!(
+        names.iter().filter(|n| **n == "euler").count(),
+        5,
+        "{names:?}"
+    );
+    assert!(v["observed_order"]["my-rk4"].as_f64().is_some(), "{v}");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("my-rk4"));
+    for (file, words) in [(&other, "reference"), (&clash, "built-in")] {
+        let args = with(&["--add-rows", file.to_str().unwrap()]);
+        let (code, _, err) = tursiops(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains(file.to_str().unwrap()) && err.contains(words),
+            "{err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
