@@ -22,23 +22,6 @@ const EULER_STEPS: [f64; 5] = [0.01, 0.005, 0.0025, 0.00125, 0.000625];
 const RAPIER_STEPS: [f64; 5] = [0.004, 0.002, 0.001, 0.0005, 0.00025];
 const DOPRI5_RTOLS: [f64; 6] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
 
-/// One row of `--add-rows`: a rung of a user's integrator with the final position of the
-/// reference it was measured against.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct AddedRow {
-    integrator: String,
-    dt_s: Option<f64>,
-    rtol: Option<f64>,
-    steps: usize,
-    evaluations: u64,
-    seconds: f64,
-    position_error_m: f64,
-    heading_error_rad: f64,
-    yaw_rate_rel_error: f64,
-    reference_final_position_m: [f64; 3],
-}
-
 /// The ladders of `--add-rows FILE`, in the order their names first appear, checked
 /// against this run's reference (`reference`, its final position) and the built-in
 /// ladders' names (`taken`).
@@ -55,8 +38,13 @@ fn added_ladders(
             continue;
         }
         let at = || format!("--add-rows {}: line {}", path.display(), i + 1);
-        let row: AddedRow =
-            serde_json::from_str(line).map_err(|e| anyhow::anyhow!("{}: {e}", at()))?;
+        let row: Row = serde_json::from_str(line).map_err(|e| anyhow::anyhow!("{}: {e}", at()))?;
+        let Some(their_reference) = row.reference_final_position_m else {
+            bail!(
+                "{}: needs reference_final_position_m (rows as WorkPrecision::json_line writes them)",
+                at()
+            );
+        };
         let setting = match (row.dt_s, row.rtol) {
             (Some(dt), None) if dt.is_finite() && dt > 0.0 => Setting::Step(dt),
             (None, Some(t)) if t.is_finite() && t > 0.0 => Setting::Tolerance(t),
@@ -91,7 +79,7 @@ fn added_ladders(
             }
         }
         let off = (0..3)
-            .map(|k| (row.reference_final_position_m[k] - reference[k]).powi(2))
+            .map(|k| (their_reference[k] - reference[k]).powi(2))
             .sum::<f64>()
             .sqrt();
         if off.is_nan() || off > 1e-9 {
@@ -122,8 +110,10 @@ fn added_ladders(
     Ok(ladders)
 }
 
-/// One JSON row.
-#[derive(Debug, Serialize)]
+/// One JSON row; as a row of `--add-rows` it also carries the final position of the
+/// reference it was measured against.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct Row {
     integrator: String,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -136,6 +126,8 @@ struct Row {
     position_error_m: f64,
     heading_error_rad: f64,
     yaw_rate_rel_error: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reference_final_position_m: Option<[f64; 3]>,
 }
 
 impl From<&Rung> for Row {
@@ -154,6 +146,7 @@ impl From<&Rung> for Row {
             position_error_m: r.position_error_m,
             heading_error_rad: r.heading_error_rad,
             yaw_rate_rel_error: r.yaw_rate_rel_error,
+            reference_final_position_m: None,
         }
     }
 }
