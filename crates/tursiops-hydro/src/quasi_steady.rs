@@ -119,6 +119,15 @@ pub struct QuasiSteady {
     /// edge: the force stays normal to the plate, as on flapping plates) to 1 (attached
     /// flow round a rounded leading edge, thin-aerofoil theory).
     pub leading_edge_suction: f64,
+    /// Rotational circulation of a fin that turns about its span while it moves (the
+    /// [`LiftLaw::Plate`] law only; Sane and Dickinson, J. Exp. Biol. 205, 2002): the
+    /// circulatory normal force `a |u_t| u_n` takes `u_n` at the three-quarter-chord point,
+    /// `u_n - (c/4) n.(omega x t)` with `omega` the fin's angular velocity through the
+    /// water (Pistolesi's theorem of thin-aerofoil theory). For a plate pitching at
+    /// `alpha-dot` about the point `x0` chords behind its leading edge this adds Sane and
+    /// Dickinson's `C_rot rho |U| alpha-dot c^2 s`, `C_rot = pi (3/4 - x0)`, to the normal
+    /// force. Off by default.
+    pub rotational_circulation: bool,
     /// The constants of the robot it was prepared for ([`QuasiSteady::prepare`]); an
     /// evaluation uses them for that robot ([`Robot::id`]) and computes them element by
     /// element for any other. Opaque: leave it at its default and call `prepare`.
@@ -210,6 +219,7 @@ impl Default for QuasiSteady {
             induced_drag_efficiency: 0.0,
             normal_force_coefficient: 1.17,
             leading_edge_suction: 1.0,
+            rotational_circulation: false,
             prepared: PreparedConstants::default(),
         }
     }
@@ -307,6 +317,7 @@ impl QuasiSteady {
         c: &ElementConstants,
         k: &ElementKinematics,
         v: Vec3,
+        omega_body: Vec3,
         inv_e: f64,
     ) -> FinForces {
         let speed = v.norm();
@@ -324,7 +335,7 @@ impl QuasiSteady {
         let mut induced = Vec3::zeros();
         if self.lift_law == LiftLaw::Plate {
             if u2 > 0.0 {
-                let (lift_plate, cl) = self.plate(surface, c, k, inflow, u2);
+                let (lift_plate, cl) = self.plate(surface, c, k, inflow, u2, omega_body);
                 lift = lift_plate;
                 if self.induced_drag_efficiency > 0.0 {
                     // C_Di = C_L^2 / (pi AR e) along -U^, with C_L the circulatory
@@ -440,14 +451,23 @@ impl QuasiSteady {
         k: &ElementKinematics,
         inflow: Vec3,
         u2: f64,
+        omega_body: Vec3,
     ) -> (Vec3, f64) {
         let un = k.normal.dot(&inflow);
         let ut = k.chord.dot(&inflow);
         let wagner = self.wagner(surface, c, k, u2.sqrt());
         // Circulatory slope a (Helmbold) with the Wagner growth (eq. 20).
         let slope = std::f64::consts::TAU * c.helmbold * wagner;
+        // The normal velocity the circulation sees: at the centroid, or with rotational
+        // circulation at the three-quarter-chord point, a quarter chord behind it.
+        let un_circulation = if self.rotational_circulation {
+            let omega = omega_body + k.angular_velocity_rad_s;
+            un - 0.25 * surface.chord_m * k.normal.dot(&omega.cross(&k.chord))
+        } else {
+            un
+        };
         let normal = -c.half_rho_area
-            * (slope * ut.abs() * un + self.normal_force_coefficient * un.abs() * un);
+            * (slope * ut.abs() * un_circulation + self.normal_force_coefficient * un.abs() * un);
         let suction = if ut > 0.0 {
             c.half_rho_area * self.leading_edge_suction * slope * un * un * (ut * ut / u2)
         } else {
@@ -494,7 +514,7 @@ impl QuasiSteady {
                 }
             };
             let v = body.point_velocity(&k.position_m, &k.velocity_m_s);
-            let f = self.fin(surface, c, k, v, inv_e);
+            let f = self.fin(surface, c, k, v, body.angular_velocity_rad_s, inv_e);
             let r = k.position_m;
             if !SPLIT {
                 sink("", Wrench::at_point(f.lift + f.drag + f.pressure, r));

@@ -157,6 +157,10 @@ pub struct QuasiSteadySpec {
     /// Leading-edge suction efficiency of the `plate` law, 0-1 (default 1).
     #[serde(default = "one")]
     pub leading_edge_suction: f64,
+    /// Rotational circulation of the `plate` law's fins (default false): the circulatory
+    /// normal force sees the normal velocity at the three-quarter-chord point.
+    #[serde(default)]
+    pub rotational_circulation: bool,
 }
 
 fn broadside() -> f64 {
@@ -453,6 +457,7 @@ impl QuasiSteadySpec {
             induced_drag_efficiency: self.induced_drag_efficiency,
             normal_force_coefficient: self.normal_force_coefficient,
             leading_edge_suction: self.leading_edge_suction,
+            rotational_circulation: self.rotational_circulation,
             ..QuasiSteady::default()
         }
     }

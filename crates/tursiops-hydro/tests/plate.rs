@@ -156,3 +156,60 @@ fn plate_force_is_zero_at_zero_velocity_and_finite_near_it() {
         }
     }
 }
+
+/// The fluke's `caudal_lift` with the body moving forward at `speed` and pitching at
+/// `rate` about y, the fluke's span axis: the fluke turns about its span while it moves.
+fn pitching_fluke_force(model: &QuasiSteady, speed: f64, rate: f64) -> Vec3 {
+    let r = Robot::dolphin().unwrap();
+    let k = Kinematics::new(&r);
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(speed, 0.0, 0.0),
+        angular_velocity_rad_s: Vec3::new(0.0, rate, 0.0),
+        ..BodyState::default()
+    };
+    let mut got = Vec3::zeros();
+    model.for_each_component(&ForceInput::new(&r, &k, &body, 0.0), &mut |name, w| {
+        if name == "caudal_lift" {
+            got = w.force;
+        }
+    });
+    got
+}
+
+/// Rotational circulation (Sane and Dickinson 2002) through Pistolesi's three-quarter-chord
+/// point: a plate turning at `omega` about its span while it moves at `U` gains
+/// `C_rot rho U omega c^2 s` of normal force, `C_rot = pi (3/4 - x0) AR/(AR+2)` with
+/// `x0 = 1/2` for the centroid about which the increment is taken; nothing when it does
+/// not turn.
+#[test]
+fn rotational_circulation_adds_sane_and_dickinsons_force_and_nothing_without_rotation() {
+    let on = QuasiSteady {
+        rotational_circulation: true,
+        ..plate()
+    };
+    let off = plate();
+    for speed in [0.2, 0.4] {
+        assert_eq!(
+            pitching_fluke_force(&on, speed, 0.0),
+            pitching_fluke_force(&off, speed, 0.0)
+        );
+    }
+    let (speed, rate) = (0.4, 0.5);
+    let chord = 0.15; // robots/dolphin.hydro.toml
+    let span = AREA / chord;
+    let delta = pitching_fluke_force(&on, speed, rate) - pitching_fluke_force(&off, speed, rate);
+    let c_rot = std::f64::consts::PI * (0.75 - 0.5) * AR / (AR + 2.0);
+    let want = c_rot * RHO * speed * rate * chord * chord * span;
+    // Pitching about +y lifts what lies aft: the three-quarter-chord point, a quarter
+    // chord behind the centroid, rises faster than it, and the circulation pushes the
+    // plate down.
+    assert!(delta.x.abs() < 1e-12 && delta.y.abs() < 1e-12, "{delta:?}");
+    assert!(
+        (delta.z + want).abs() < 1e-9 * want,
+        "{} vs -{want}",
+        delta.z
+    );
+    // Linear in the rate and in the speed, reversing with the rate.
+    let back = pitching_fluke_force(&on, speed, -rate) - pitching_fluke_force(&off, speed, -rate);
+    assert!((back.z - want).abs() < 1e-9 * want, "{} vs {want}", back.z);
+}
