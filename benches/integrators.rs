@@ -9,15 +9,10 @@ use tursiops::dynamics::{
     Simulator, State,
 };
 use tursiops::hydro::ModelSpec;
-use tursiops::{GaitParams, Pattern, PatternGait, Robot, Simulation};
+use tursiops::{GaitParams, PatternGait, Robot, Simulation};
 
 fn gait() -> GaitParams {
-    GaitParams {
-        pattern: Pattern::HeadAndFins,
-        pectoral_frequency_hz: 1.0,
-        head_offset_rad: 30f64.to_radians(),
-        ..GaitParams::default()
-    }
+    tursiops::work_precision::standard_gait()
 }
 
 fn step(c: &mut Criterion) {

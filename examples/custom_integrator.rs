@@ -13,9 +13,9 @@
 //! tursiops bench --work-precision --add-rows rk38.jsonl --svg work-precision.svg
 //! ```
 
+use tursiops::Simulation;
 use tursiops::dynamics::{Integrator, OdeSystem, StateVector, finish_step};
-use tursiops::work_precision::{Ladder, Rung, WorkPrecision, observed_order};
-use tursiops::{GaitParams, Pattern, Simulation};
+use tursiops::work_precision::{Ladder, Rung, WorkPrecision, observed_order, standard_gait};
 
 /// Kutta's 3/8 rule: four stages, weights 1/8, 3/8, 3/8, 1/8.
 #[derive(Clone, Copy, Debug, Default)]
@@ -40,12 +40,7 @@ impl Integrator for ThreeEighths {
 /// The standard turning case: Pattern IV, pectoral 1 Hz, head 30 deg.
 pub fn standard_case(duration_s: f64) -> Result<Simulation, tursiops::Error> {
     Ok(Simulation::dolphin()?
-        .gait(GaitParams {
-            pattern: Pattern::HeadAndFins,
-            pectoral_frequency_hz: 1.0,
-            head_offset_rad: 30f64.to_radians(),
-            ..GaitParams::default()
-        })
+        .gait(standard_gait())
         .duration_s(duration_s))
 }
 

@@ -28,9 +28,9 @@ use std::time::Instant;
 
 use tursiops_dynamics::IntegratorKind;
 
-use crate::Simulation;
 use crate::error::Error;
 use crate::simulation::SimulationResult;
+use crate::{GaitParams, Pattern, Simulation};
 
 /// Relative tolerance of the reference solution (absolute: 1e-2 times it).
 pub const REFERENCE_RTOL: f64 = 1e-12;
@@ -46,6 +46,20 @@ pub enum Setting {
     Step(f64),
     /// Relative tolerance of an adaptive method (absolute: 1e-2 times it).
     Tolerance(f64),
+}
+
+/// The gait of the standard case that `tursiops bench` times and the work-precision
+/// diagram measures: Pattern IV to the left, pectoral fins at 1 Hz, head at 30 deg, the
+/// default model's amplitudes. A user's rows join the command's diagram only when they
+/// were measured on this same case.
+#[must_use]
+pub fn standard_gait() -> GaitParams {
+    GaitParams {
+        pattern: Pattern::HeadAndFins,
+        pectoral_frequency_hz: 1.0,
+        head_offset_rad: 30f64.to_radians(),
+        ..GaitParams::default()
+    }
 }
 
 /// One rung of a ladder: the settings and what they cost and missed.
@@ -291,16 +305,17 @@ impl WorkPrecision<'_> {
                 "null".to_string()
             }
         };
-        let name: String = rung
-            .integrator
-            .chars()
-            .flat_map(|c| match c {
-                '"' => vec!['\\', '"'],
-                '\\' => vec!['\\', '\\'],
-                c if (c as u32) < 0x20 => format!("\\u{:04x}", c as u32).chars().collect(),
-                c => vec![c],
-            })
-            .collect();
+        let mut name = String::with_capacity(rung.integrator.len());
+        for c in rung.integrator.chars() {
+            match c {
+                '"' | '\\' => {
+                    name.push('\\');
+                    name.push(c);
+                }
+                c if (c as u32) < 0x20 => name.push_str(&format!("\\u{:04x}", c as u32)),
+                c => name.push(c),
+            }
+        }
         let setting = match rung.setting {
             Setting::Step(dt) => format!("\"dt_s\":{}", num(dt)),
             Setting::Tolerance(t) => format!("\"rtol\":{}", num(t)),

@@ -287,8 +287,8 @@ struct BenchRow {
 }
 
 fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
+    use tursiops::Simulation;
     use tursiops::dynamics::IntegratorKind;
-    use tursiops::{GaitParams, Pattern, Simulation};
     if a.repeat == 0 {
         bail!("--repeat 0: must be at least 1");
     }
@@ -322,12 +322,7 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         )],
         Some(IntegratorArg::Rapier) => vec![("rapier", IntegratorKind::Rapier)],
     };
-    let gait = GaitParams {
-        pattern: Pattern::HeadAndFins,
-        pectoral_frequency_hz: 1.0,
-        head_offset_rad: 30f64.to_radians(),
-        ..GaitParams::default()
-    };
+    let gait = tursiops::work_precision::standard_gait();
     let spec = load_model_spec(&a.model)?;
     let mut rows = Vec::new();
     for (name, kind) in kinds {

@@ -7,8 +7,10 @@ use std::process::ExitCode;
 use anyhow::bail;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
-use tursiops::work_precision::{Ladder, Rung, Setting, WorkPrecision, observed_order};
-use tursiops::{GaitParams, Pattern, Simulation};
+use tursiops::Simulation;
+use tursiops::work_precision::{
+    Ladder, Rung, Setting, WorkPrecision, observed_order, standard_gait,
+};
 
 use crate::args::{BenchArgs, IntegratorArg};
 use crate::case::load_model_spec;
@@ -163,12 +165,7 @@ pub fn work_precision(a: &BenchArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let spec = load_model_spec(&a.model)?;
-    let gait = GaitParams {
-        pattern: Pattern::HeadAndFins,
-        pectoral_frequency_hz: 1.0,
-        head_offset_rad: 30f64.to_radians(),
-        ..GaitParams::default()
-    };
+    let gait = standard_gait();
     let duration = a.duration_s;
     let make = || -> Result<Simulation, tursiops::Error> {
         let sim = Simulation::dolphin()?;

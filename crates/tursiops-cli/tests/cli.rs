@@ -757,19 +757,12 @@ fn analyze_reads_a_csv_that_starts_with_a_byte_order_mark() {
 
 #[test]
 fn work_precision_draws_a_users_rows_beside_its_own_and_refuses_rows_of_another_case() {
-    use tursiops::work_precision::WorkPrecision;
-    use tursiops::{GaitParams, Pattern, Simulation};
-    // The command's case (Pattern IV, 1 Hz, head 30 deg) over `d` seconds.
+    use tursiops::Simulation;
+    use tursiops::work_precision::{WorkPrecision, standard_gait};
+    // The command's case over `d` seconds.
     let case = |d: f64| {
         move || -> Result<Simulation, tursiops::Error> {
-            Ok(Simulation::dolphin()?
-                .gait(GaitParams {
-                    pattern: Pattern::HeadAndFins,
-                    pectoral_frequency_hz: 1.0,
-                    head_offset_rad: 30f64.to_radians(),
-                    ..GaitParams::default()
-                })
-                .duration_s(d))
+            Ok(Simulation::dolphin()?.gait(standard_gait()).duration_s(d))
         }
     };
     let rows = |d: f64, name: &str| -> String {
