@@ -206,10 +206,9 @@ impl<'a> Parser<'a> {
             }
         };
         let [name] = attributes(&start, ["name"])?;
-        // Room for every link and joint at once: growing vectors of these large structs
-        // copies them over and over.
-        // The counts are a hint, capped so that a text of bare tags reserves no more than
-        // a few times its own size.
+        // Room for every link and joint at once (growing the vectors would copy them over
+        // and over), from a count of their tags: a hint, capped so that a text of bare
+        // tags reserves no more than a few times its own size.
         let text = self.text;
         let hint = |tag: &str| {
             memchr::memmem::find_iter(text.as_bytes(), tag)
