@@ -79,14 +79,16 @@
 //! optionally the heading): steady state, yaw rate over whole cycles, a circle fit. It
 //! depends on nothing else here.
 
+pub mod control;
 mod error;
 mod simulation;
 pub mod work_precision;
 
 pub use error::Error;
 pub use simulation::{
-    ComponentDerivatives, MAX_RECORDED_ROWS, MAX_STEPS, Simulation, SimulationResult, Stability,
-    Trajectory, simulation_size,
+    ClipCounts, ComponentDerivatives, DEFAULT_CONTROL_RATE_HZ, ForceColumn, MAX_RECORDED_ROWS,
+    MAX_STEPS, Record, Simulation, SimulationResult, Stability, Stepper, Trajectory,
+    simulation_size,
 };
 
 pub use tursiops_dynamics as dynamics;

@@ -1,16 +1,17 @@
 use tursiops_dynamics::{
-    BodyDynamics, Dopri5, DynamicsError, DynamicsOptions, Integrator, IntegratorKind, OdeSystem,
-    Rk4, SemiImplicitEuler, Simulator, State, StateVector, integrate,
+    DynamicsOptions, Integrator, IntegratorKind, OdeSystem, State, StateVector,
 };
 use tursiops_gait::{GaitParams, JointNames, PatternGait};
 use tursiops_hydro::{ForceModel, ModelSpec};
-use tursiops_metrics::{MetricsOptions, Path2, TurningMetrics, turning_metrics};
+use tursiops_metrics::TurningMetrics;
 use tursiops_robot::{JointTrajectory, Robot, Vec3};
 
 use crate::error::Error;
 
 mod stability;
+mod stepper;
 pub use stability::{ComponentDerivatives, Stability};
+pub use stepper::{ClipCounts, Stepper};
 
 /// A recorded trajectory, one row per recorded step (columns as vectors).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -33,10 +34,57 @@ pub struct Trajectory {
     pub r_rad_s: Vec<f64>,
     /// Kinetic energy of body and added mass, J.
     pub kinetic_energy_j: Vec<f64>,
+    /// Roll, rad (recorded with [`Record::attitude`]; empty otherwise, as are the next four).
+    pub roll_rad: Vec<f64>,
+    /// Pitch, rad.
+    pub pitch_rad: Vec<f64>,
+    /// Body-frame heave velocity, m/s.
+    pub w_m_s: Vec<f64>,
+    /// Body-frame roll rate, rad/s.
+    pub p_rad_s: Vec<f64>,
+    /// Body-frame pitch rate, rad/s.
+    pub q_rad_s: Vec<f64>,
+    /// Every joint's angle, rad: one column per joint, indexed by `JointId` (recorded
+    /// with [`Record::joints`]; empty otherwise).
+    pub joint_angle_rad: Vec<Vec<f64>>,
+    /// Every joint's rate, rad/s, as `joint_angle_rad`.
+    pub joint_rate_rad_s: Vec<Vec<f64>>,
+    /// The force model's wrench by component (recorded with [`Record::forces`]).
+    pub forces: Vec<ForceColumn>,
+}
+
+/// One component of the force model's wrench along a trajectory.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ForceColumn {
+    /// The component's name (as `ForceModel::for_each_component` gives it).
+    pub name: String,
+    /// Body-frame wrench about the body origin at each row: `[X, Y, Z, K, M, N]`, N and
+    /// N m.
+    pub wrench: Vec<[f64; 6]>,
+}
+
+/// What a trajectory records beside the planar path, velocities and energy (all off by
+/// default: a long sweep keeps only what its metrics need).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Record {
+    /// Roll, pitch, heave velocity, roll and pitch rates.
+    pub attitude: bool,
+    /// Every joint's angle and rate.
+    pub joints: bool,
+    /// The force model's wrench by component (one extra force evaluation per row).
+    pub forces: bool,
 }
 
 impl Trajectory {
-    fn with_capacity(n: usize) -> Trajectory {
+    fn with_capacity(n: usize, record: Record, joints: usize) -> Trajectory {
+        let column = |on: bool| Vec::with_capacity(if on { n } else { 0 });
+        let per_joint = || {
+            if record.joints {
+                (0..joints).map(|_| Vec::with_capacity(n)).collect()
+            } else {
+                Vec::new()
+            }
+        };
         Trajectory {
             t_s: Vec::with_capacity(n),
             x_m: Vec::with_capacity(n),
@@ -47,7 +95,45 @@ impl Trajectory {
             v_m_s: Vec::with_capacity(n),
             r_rad_s: Vec::with_capacity(n),
             kinetic_energy_j: Vec::with_capacity(n),
+            roll_rad: column(record.attitude),
+            pitch_rad: column(record.attitude),
+            w_m_s: column(record.attitude),
+            p_rad_s: column(record.attitude),
+            q_rad_s: column(record.attitude),
+            joint_angle_rad: per_joint(),
+            joint_rate_rad_s: per_joint(),
+            forces: Vec::new(),
         }
+    }
+
+    /// Drops every row, keeping the columns.
+    fn clear(&mut self) {
+        for c in [
+            &mut self.t_s,
+            &mut self.x_m,
+            &mut self.y_m,
+            &mut self.z_m,
+            &mut self.yaw_rad,
+            &mut self.u_m_s,
+            &mut self.v_m_s,
+            &mut self.r_rad_s,
+            &mut self.kinetic_energy_j,
+            &mut self.roll_rad,
+            &mut self.pitch_rad,
+            &mut self.w_m_s,
+            &mut self.p_rad_s,
+            &mut self.q_rad_s,
+        ] {
+            c.clear();
+        }
+        for c in self
+            .joint_angle_rad
+            .iter_mut()
+            .chain(self.joint_rate_rad_s.iter_mut())
+        {
+            c.clear();
+        }
+        self.forces.clear();
     }
 
     /// Number of rows.
@@ -170,7 +256,12 @@ pub struct SimulationResult {
     /// Evaluations of the equations of motion (each one force-model evaluation): the
     /// cost measure of a work-precision diagram.
     pub evaluations: u64,
+    /// Joint commands clipped to the joints' limits (none without a controller).
+    pub clipped: ClipCounts,
 }
+
+/// The default control rate, Hz.
+pub const DEFAULT_CONTROL_RATE_HZ: f64 = 50.0;
 
 /// Counts the evaluations of the system it wraps.
 struct Counted<'a, S: OdeSystem + ?Sized> {
@@ -220,28 +311,28 @@ pub struct Simulation {
     dynamics: DynamicsOptions,
     initial_twist: [f64; 6],
     initial_heading_rad: f64,
+    initial_position_m: [f64; 2],
     record_every: usize,
+    record: Record,
+    control_rate_hz: f64,
     metrics_window_s: Option<f64>,
     #[cfg(feature = "rapier")]
     tank: Option<tursiops_rapier::Tank>,
 }
 
 impl Simulation {
-    /// The embedded dolphin under the embedded paper model, straight gait, 300 s at 1 ms
-    /// with RK4, in the paper's planar mode (eq. 50: surge, sway, yaw) with the Munk
-    /// moment. Use [`dynamics`](Simulation::dynamics) for the full 6-DOF motion.
+    /// The embedded dolphin under the embedded paper model, with the defaults of
+    /// [`new`](Simulation::new).
     pub fn dolphin() -> Result<Simulation, Error> {
         let robot = Robot::dolphin()?;
         let model = ModelSpec::paper()?.build(&robot)?;
-        Ok(
-            Simulation::new(robot, Box::new(model)).dynamics(DynamicsOptions {
-                munk_moment: true,
-                planar: true,
-            }),
-        )
+        Ok(Simulation::new(robot, Box::new(model)))
     }
 
-    /// A simulation of `robot` under `model` with the default settings.
+    /// A simulation of `robot` under `model` with the default settings: straight gait,
+    /// 300 s at 1 ms with RK4, in the paper's planar mode (eq. 50: surge, sway, yaw) with
+    /// the Munk moment, from rest at the origin heading along x, control at 50 Hz. Use
+    /// [`dynamics`](Simulation::dynamics) for the full 6-DOF motion.
     #[must_use]
     pub fn new(robot: Robot, model: Box<dyn ForceModel>) -> Simulation {
         Simulation {
@@ -253,10 +344,16 @@ impl Simulation {
             duration_s: 300.0,
             dt_s: 1e-3,
             integrator: IntegratorKind::Rk4,
-            dynamics: DynamicsOptions::default(),
+            dynamics: DynamicsOptions {
+                munk_moment: true,
+                planar: true,
+            },
             initial_twist: [0.0; 6],
             initial_heading_rad: 0.0,
+            initial_position_m: [0.0; 2],
             record_every: 10,
+            record: Record::default(),
+            control_rate_hz: DEFAULT_CONTROL_RATE_HZ,
             metrics_window_s: None,
             #[cfg(feature = "rapier")]
             tank: None,
@@ -334,6 +431,29 @@ impl Simulation {
         self
     }
 
+    /// Initial world position of the centre of mass in the horizontal plane `[x, y]`, m;
+    /// default the origin.
+    #[must_use]
+    pub fn initial_position_m(mut self, xy: [f64; 2]) -> Simulation {
+        self.initial_position_m = xy;
+        self
+    }
+
+    /// What the trajectory records beside the planar path (default: nothing more).
+    #[must_use]
+    pub fn record(mut self, record: Record) -> Simulation {
+        self.record = record;
+        self
+    }
+
+    /// How often a controller is called, Hz (default 50): a [`Stepper`] step is one
+    /// control interval, rounded to a whole number of time steps.
+    #[must_use]
+    pub fn control_rate_hz(mut self, hz: f64) -> Simulation {
+        self.control_rate_hz = hz;
+        self
+    }
+
     /// Average the metrics over a fixed final window of this length, s, instead of the
     /// steady cycles the detector finds (see `MetricsOptions::window_s`).
     #[must_use]
@@ -357,59 +477,16 @@ impl Simulation {
         self
     }
 
-    #[cfg(feature = "rapier")]
-    fn run_rapier(
-        &self,
-        gait: &dyn JointTrajectory,
-        state: &State,
-        y: &mut StateVector,
-        steps: usize,
-        record: &mut dyn FnMut(usize, f64, &StateVector),
-    ) -> Result<usize, Error> {
-        let options = tursiops_rapier::RapierOptions {
-            dt_s: self.dt_s,
-            planar: self.dynamics.planar,
-            munk_moment: self.dynamics.munk_moment,
-            tank: self.tank,
-        };
-        let mut sim = tursiops_rapier::RapierSimulator::new(
-            &self.robot,
-            self.model.as_ref(),
-            gait,
-            options,
-            state,
-        )?;
-        sim.run(steps, |n, t, y| record(n, t, y))?;
-        *y = sim.state().0;
-        Ok(steps)
-    }
-
-    #[cfg(not(feature = "rapier"))]
-    fn run_rapier(
-        &self,
-        _gait: &dyn JointTrajectory,
-        _state: &State,
-        _y: &mut StateVector,
-        _steps: usize,
-        _record: &mut dyn FnMut(usize, f64, &StateVector),
-    ) -> Result<usize, Error> {
-        Err(Error::InvalidValue {
-            key: "integrator".into(),
-            value: "rapier".into(),
-            reason: "this build of tursiops has no rapier backend (enable the `rapier` feature)"
-                .into(),
-        })
-    }
-
     /// The robot.
     #[must_use]
     pub fn robot(&self) -> &Robot {
         &self.robot
     }
 
-    /// Runs the simulation and computes the turning metrics.
+    /// Runs the simulation and computes the turning metrics: [`start`](Simulation::start)
+    /// and [`Stepper::step`] to the end, every joint on the gait.
     pub fn run(&self) -> Result<SimulationResult, Error> {
-        self.run_impl::<Rk4>(None)
+        self.run_controlled(&mut ())
     }
 
     /// Runs the simulation with a user's fixed-step [`Integrator`] at the simulation's
@@ -435,7 +512,9 @@ impl Simulation {
     /// # Ok::<(), tursiops::Error>(())
     /// ```
     pub fn run_with<I: Integrator>(&self, integrator: &mut I) -> Result<SimulationResult, Error> {
-        self.run_impl(Some(integrator))
+        let mut run = self.start_with(integrator)?;
+        run.run(&mut ())?;
+        run.finish()
     }
 
     /// The fixed time step, s (for adaptive methods, the output interval's unit).
@@ -444,75 +523,65 @@ impl Simulation {
         self.dt_s
     }
 
-    fn run_impl<I: Integrator>(&self, custom: Option<&mut I>) -> Result<SimulationResult, Error> {
-        let invalid = |key: &str, v: f64, reason: &str| Error::InvalidValue {
+    /// The checks every run makes before its first step, which the CLI makes too: the
+    /// initial conditions are finite, the control rate is positive, a fixed step resolves
+    /// the gait's fastest oscillation (at most an eighth of its period: a longer step
+    /// aliases the forcing), and tank walls have the rapier backend.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] naming the setting and its value.
+    pub fn check(&self) -> Result<(), Error> {
+        let invalid = |key: &str, v: f64, reason: String| Error::InvalidValue {
             key: key.into(),
             value: format!("{v}"),
-            reason: reason.into(),
+            reason,
         };
-        let (steps, rows) = simulation_size(self.duration_s, self.dt_s, self.record_every)?;
-        if let Some((i, v)) = self
-            .initial_twist
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !v.is_finite())
-        {
-            return Err(invalid(
-                &format!("initial_twist[{i}]"),
-                *v,
-                "must be finite",
-            ));
-        }
-        let pattern_gait;
-        let gait: &dyn JointTrajectory = match &self.custom_gait {
-            Some(g) => g.as_ref(),
-            None => {
-                pattern_gait = PatternGait::with_joints(&self.robot, self.gait, &self.joint_names)?;
-                &pattern_gait
+        simulation_size(self.duration_s, self.dt_s, self.record_every)?;
+        for (i, v) in self.initial_twist.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(invalid(
+                    &format!("initial_twist[{i}]"),
+                    *v,
+                    "must be finite".into(),
+                ));
             }
-        };
-        let dynamics = BodyDynamics::from_robot(&self.robot, self.dynamics)?;
-        let [u, v, w, p, q, r] = self.initial_twist;
-        let mut lin = Vec3::new(u, v, w);
-        let mut ang = Vec3::new(p, q, r);
-        if self.dynamics.planar {
-            lin.z = 0.0;
-            ang.x = 0.0;
-            ang.y = 0.0;
+        }
+        for (i, v) in self.initial_position_m.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(invalid(
+                    &format!("initial_position_m[{i}]"),
+                    *v,
+                    "must be finite".into(),
+                ));
+            }
         }
         if !self.initial_heading_rad.is_finite() {
             return Err(invalid(
                 "initial_heading_rad",
                 self.initial_heading_rad,
-                "must be finite",
+                "must be finite".into(),
             ));
         }
-        let heading =
-            nalgebra::UnitQuaternion::from_axis_angle(&Vec3::z_axis(), self.initial_heading_rad);
-        let state = State::new(Vec3::zeros(), heading, lin, ang);
-        let e0 = dynamics.kinetic_energy(&lin, &ang);
-        let every = self.record_every;
-        // Grown as rows arrive beyond the first 2^16, so that a long run that fails early
-        // never held its whole size.
-        let mut traj = Trajectory::with_capacity(rows.min(1 << 16));
-        let mut sim = Simulator::new(&self.robot, self.model.as_ref(), gait, dynamics.clone());
-        let mut y: StateVector = state.0;
-        let mut record = |n: usize, t: f64, y: &StateVector| {
-            if n.is_multiple_of(every) || n == steps {
-                let s = State(*y);
-                let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
-                traj.t_s.push(t);
-                traj.x_m.push(y[0]);
-                traj.y_m.push(y[1]);
-                traj.z_m.push(y[2]);
-                traj.yaw_rad.push(s.yaw());
-                traj.u_m_s.push(lin.x);
-                traj.v_m_s.push(lin.y);
-                traj.r_rad_s.push(ang.z);
-                traj.kinetic_energy_j
-                    .push(dynamics.kinetic_energy(&lin, &ang));
+        if !(self.control_rate_hz.is_finite() && self.control_rate_hz > 0.0) {
+            return Err(invalid(
+                "control_rate_hz",
+                self.control_rate_hz,
+                "must be finite and positive".into(),
+            ));
+        }
+        if !matches!(self.integrator, IntegratorKind::Dopri5 { .. }) {
+            let fastest = self.fastest_period_s()?;
+            let limit = fastest / 8.0;
+            if self.dt_s > limit {
+                return Err(invalid(
+                    "dt_s",
+                    self.dt_s,
+                    format!(
+                        "too coarse for the gait: at most {limit:.4} s (an eighth of the fastest period, {fastest:.4} s)"
+                    ),
+                ));
             }
-        };
+        }
         #[cfg(feature = "rapier")]
         if self.tank.is_some() && self.integrator != IntegratorKind::Rapier {
             return Err(Error::InvalidValue {
@@ -522,117 +591,55 @@ impl Simulation {
                     .into(),
             });
         }
-        let custom_used = custom.is_some();
-        let mut counted = Counted {
-            inner: &mut sim,
-            evaluations: 0,
-        };
-        let taken = self
-            .integrate(
-                custom,
-                gait,
-                &state,
-                &mut y,
-                steps,
-                every,
-                &mut counted,
-                &mut record,
-            )
-            .map_err(|e| match e {
-                Error::Dynamics(source @ DynamicsError::Diverged { .. }) => Error::Diverged {
-                    source,
-                    advice: match self.integrator {
-                        IntegratorKind::Dopri5 { .. } => {
-                            "the adaptive step controls the integration error, so the force model drives the body away: check its coefficients"
-                        }
-                        _ => {
-                            "try a shorter time step (dt_s) or the adaptive dopri5; if it diverges at every step, the force model drives the body away: check its coefficients"
-                        }
-                    },
-                },
-                e => e,
-            })?;
-        let evaluations = counted.evaluations;
-        let final_state = State(y);
-        let e1 = dynamics.kinetic_energy(
-            &final_state.linear_velocity(),
-            &final_state.angular_velocity(),
-        );
-        let period = gait.period_s();
-        let metrics = turning_metrics(
-            &Path2 {
-                t: &traj.t_s,
-                x: &traj.x_m,
-                y: &traj.y_m,
-                yaw: Some(&traj.yaw_rad),
-            },
-            &MetricsOptions {
-                window_s: self.metrics_window_s,
-                ..MetricsOptions::new(period, self.robot.body_length_m())
-            },
-        )?;
-        Ok(SimulationResult {
-            trajectory: traj,
-            metrics,
-            period_s: period,
-            kinetic_energy_start_j: e0,
-            kinetic_energy_end_j: e1,
-            final_state,
-            steps: taken,
-            // The rapier backend evaluates the force model once per step.
-            evaluations: if self.integrator == IntegratorKind::Rapier && !custom_used {
-                taken as u64
-            } else {
-                evaluations
-            },
+        Ok(())
+    }
+
+    /// The period of the gait's fastest oscillation, s.
+    fn fastest_period_s(&self) -> Result<f64, Error> {
+        Ok(match &self.custom_gait {
+            Some(g) => g.fastest_period_s(),
+            None => PatternGait::with_joints(&self.robot, self.gait, &self.joint_names)?
+                .fastest_period_s(),
         })
     }
 
-    /// Steps the chosen integrator (a user's, when given); returns the steps taken.
-    #[allow(clippy::too_many_arguments)]
-    fn integrate<I: Integrator, S: OdeSystem>(
-        &self,
-        custom: Option<&mut I>,
-        gait: &dyn JointTrajectory,
-        state: &State,
-        y: &mut StateVector,
-        steps: usize,
-        every: usize,
-        sim: &mut S,
-        record: &mut dyn FnMut(usize, f64, &StateVector),
-    ) -> Result<usize, Error> {
-        if let Some(integrator) = custom {
-            integrate(sim, integrator, y, 0.0, self.dt_s, steps, &mut *record)?;
-            return Ok(steps);
-        }
-        Ok(match self.integrator {
-            IntegratorKind::Rk4 => {
-                integrate(sim, &mut Rk4, y, 0.0, self.dt_s, steps, &mut *record).map(|()| steps)?
-            }
-            IntegratorKind::Euler => integrate(
-                sim,
-                &mut SemiImplicitEuler,
-                y,
-                0.0,
-                self.dt_s,
-                steps,
-                &mut *record,
-            )
-            .map(|()| steps)?,
-            IntegratorKind::Rapier => self.run_rapier(gait, state, y, steps, record)?,
-            IntegratorKind::Dopri5 { rtol, atol } => {
-                // Output at every record interval, hit exactly; the steps in between are
-                // chosen by the error control.
-                let dt_out = self.dt_s * every as f64;
-                let n = (self.duration_s / dt_out).round().max(1.0) as usize;
-                let mut dopri = Dopri5 {
-                    rtol,
-                    atol,
-                    ..Dopri5::default()
-                };
-                dopri.integrate(sim, y, 0.0, dt_out, n, |k, t, y| record(k * every, t, y))?;
-                dopri.accepted
-            }
+    /// The control interval in time steps (at least one).
+    fn control_every(&self) -> Result<usize, Error> {
+        let every = (1.0 / (self.control_rate_hz * self.dt_s)).round();
+        Ok(if every.is_finite() && every >= 1.0 {
+            // At most the whole run: a slower rate is one interval.
+            every.min(MAX_STEPS as f64) as usize
+        } else {
+            1
         })
+    }
+
+    /// The state at t = 0: the initial pose and twist (heave, roll and pitch zeroed in
+    /// the planar mode).
+    fn initial_state(&self) -> Result<State, Error> {
+        let [u, v, w, p, q, r] = self.initial_twist;
+        let mut lin = Vec3::new(u, v, w);
+        let mut ang = Vec3::new(p, q, r);
+        if self.dynamics.planar {
+            lin.z = 0.0;
+            ang.x = 0.0;
+            ang.y = 0.0;
+        }
+        let heading =
+            nalgebra::UnitQuaternion::from_axis_angle(&Vec3::z_axis(), self.initial_heading_rad);
+        let [x, y] = self.initial_position_m;
+        Ok(State::new(Vec3::new(x, y, 0.0), heading, lin, ang))
+    }
+
+    /// What to try when this simulation diverges.
+    fn divergence_advice(&self) -> &'static str {
+        match self.integrator {
+            IntegratorKind::Dopri5 { .. } => {
+                "the adaptive step controls the integration error, so the force model drives the body away: check its coefficients"
+            }
+            _ => {
+                "try a shorter time step (dt_s) or the adaptive dopri5; if it diverges at every step, the force model drives the body away: check its coefficients"
+            }
+        }
     }
 }

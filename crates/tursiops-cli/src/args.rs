@@ -22,8 +22,11 @@ pub struct Cli {
 pub enum Command {
     /// Summary of a robot description (mass, inertia, joints, fins).
     Robot(RobotArgs),
-    /// Simulate one gait and print the turning metrics.
+    /// Simulate one gait and print the turning metrics (`--heading-deg`: turn to a
+    /// heading under closed-loop control).
     Simulate(Box<SimulateArgs>),
+    /// Follow a course of waypoints under closed-loop control (line-of-sight guidance).
+    Track(Box<TrackArgs>),
     /// Simulate a series: `--freq` or `--head-deg` take a comma list; cases run in parallel.
     Sweep(Box<SweepArgs>),
     /// The turning metrics of a recorded trajectory (CSV: t, x, y and optionally yaw).
@@ -437,6 +440,71 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Turn to this world heading and hold it, degrees counter-clockwise from the start
+    /// heading's x axis: the heading controller drives the head (and the pectoral fins
+    /// in hard turns) over the gait's caudal beat. Adds the heading error at the end,
+    /// the settling time into 3 deg and the overshoot to the output.
+    #[arg(
+        long = "heading-deg",
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
+    pub heading_deg: Option<f64>,
+    /// Controller calls per second (with `--heading-deg`).
+    #[arg(
+        long = "control-rate",
+        value_name = "HZ",
+        default_value_t = 50.0,
+        allow_negative_numbers = true
+    )]
+    pub control_rate_hz: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct TrackArgs {
+    #[command(flatten)]
+    pub gait: GaitArgs,
+    /// The course: world x,y of each waypoint in metres, `;`-separated, from a start at
+    /// the origin heading along x (for example "2,0;2,2;0,2;0,0").
+    #[arg(
+        long,
+        value_name = "X,Y;X,Y;...",
+        allow_hyphen_values = true,
+        value_parser = values::waypoints
+    )]
+    pub waypoints: values::Course,
+    /// Acceptance radius around each waypoint, m.
+    #[arg(
+        long = "acceptance-m",
+        value_name = "M",
+        default_value_t = 0.3,
+        allow_negative_numbers = true
+    )]
+    pub acceptance_m: f64,
+    /// Lookahead distance of the line-of-sight guidance, m.
+    #[arg(
+        long = "lookahead-m",
+        value_name = "M",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub lookahead_m: f64,
+    /// Controller calls per second.
+    #[arg(
+        long = "control-rate",
+        value_name = "HZ",
+        default_value_t = 50.0,
+        allow_negative_numbers = true
+    )]
+    pub control_rate_hz: f64,
+    /// Write the trajectory as CSV (as `simulate --out`: `analyze` and `plot
+    /// --trajectory` read it).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// Print JSON: `waypoints_reached`, `waypoints_total`, `time_s`,
+    /// `max_cross_track_m`, `mean_speed_m_s`, `extent_m`.
     #[arg(long)]
     pub json: bool,
 }

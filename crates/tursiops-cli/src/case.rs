@@ -329,7 +329,7 @@ impl Case {
         Ok(self.simulation()?.stability()?)
     }
 
-    fn simulation(&self) -> anyhow::Result<Simulation> {
+    pub fn simulation(&self) -> anyhow::Result<Simulation> {
         let sim = Simulation::new(self.robot.clone(), self.build_model()?)
             .gait(self.params)
             .joint_names(self.joints.clone())

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use serde_json::json;
-use tursiops::SimulationResult;
+use tursiops::Trajectory;
 use tursiops::robot::JointKind;
 
 use crate::args::{
@@ -18,6 +18,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Robot(a) => robot(a),
         Command::Simulate(a) => simulate(*a),
+        Command::Track(a) => crate::control::track(*a),
         Command::Sweep(a) => crate::sweep::sweep(*a),
         Command::Analyze(a) => crate::analyze::analyze(a),
         Command::Plot(a) => crate::plot::plot(*a),
@@ -34,9 +35,9 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 pub fn write_trajectory_csv(
     w: &mut dyn std::io::Write,
     case: &Case,
-    r: &SimulationResult,
+    t: &Trajectory,
+    period_s: f64,
 ) -> std::io::Result<()> {
-    let t = &r.trajectory;
     writeln!(
         w,
         "# tursiops simulate: pattern={} pectoral_frequency_hz={} head_offset_deg={} model={} integrator={}",
@@ -49,7 +50,7 @@ pub fn write_trajectory_csv(
     writeln!(
         w,
         "# period_s={} body_length_m={}",
-        r.period_s,
+        period_s,
         case.robot.body_length_m()
     )?;
     writeln!(
@@ -74,7 +75,7 @@ pub fn write_trajectory_csv(
     Ok(())
 }
 
-fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
+pub fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
     if lists.freq_hz.len() > 1 || lists.head_deg.len() > 1 {
         bail!(
             "simulate runs one case; use `tursiops sweep` for a comma list of --freq or --head-deg"
@@ -87,6 +88,9 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
+    if let Some(heading) = a.heading_deg {
+        return crate::control::simulate_heading(&a, &case, heading);
+    }
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
     if let Some(out) = &a.out {
         check_output("--out", out, &inputs)?;
@@ -94,7 +98,7 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let result = case.run()?;
     if let Some(out) = &a.out {
         write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &case, &result)
+            write_trajectory_csv(w, &case, &result.trajectory, result.period_s)
         })?;
     }
     let rec = case.record(&result);
@@ -381,7 +385,7 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_record(r: &RunRecord) -> std::io::Result<()> {
+pub fn print_record(r: &RunRecord) -> std::io::Result<()> {
     let radius = r.radius_m.map_or("inf (straight)".to_string(), |v| {
         format!("{v:.4} m ({:.3} BL)", r.radius_bl.unwrap_or(f64::NAN))
     });

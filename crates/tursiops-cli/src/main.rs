@@ -19,6 +19,7 @@ mod args;
 mod calibrate;
 mod case;
 mod commands;
+mod control;
 mod forces;
 #[cfg(test)]
 mod fuzz;

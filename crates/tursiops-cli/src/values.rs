@@ -56,6 +56,31 @@ pub fn state(s: &str) -> Result<Six, String> {
     numbers::<6>(s, "u,v,w,p,q,r").map(Six)
 }
 
+/// A course of waypoints, world x, y in metres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Course(pub Vec<[f64; 2]>);
+
+/// `x,y;x,y;...`: at least one waypoint, at most 10^4.
+pub fn waypoints(s: &str) -> Result<Course, String> {
+    let parts: Vec<&str> = s
+        .split(';')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .collect();
+    if parts.is_empty() {
+        return Err("expected waypoints x,y;x,y;... in metres".into());
+    }
+    if parts.len() > 10_000 {
+        return Err(format!("{} waypoints; at most 10000", parts.len()));
+    }
+    parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| numbers::<2>(p, "x,y").map_err(|e| format!("waypoint {} `{p}`: {e}", i + 1)))
+        .collect::<Result<_, _>>()
+        .map(Course)
+}
+
 /// The tank of `--tank`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TankArg {

@@ -120,7 +120,29 @@ impl Dopri5 {
         S: OdeSystem + ?Sized,
         F: FnMut(usize, f64, &StateVector),
     {
-        for (key, v) in [("rtol", self.rtol), ("atol", self.atol), ("dt", dt_out)] {
+        let mut run = self.start(t0, dt_out, y)?;
+        observe(0, t0, y);
+        for k in 1..=n {
+            let t = self.advance(&mut run, sys, y, t0 + k as f64 * dt_out)?;
+            observe(k, t, y);
+        }
+        Ok(())
+    }
+
+    /// Starts an adaptive run at `(t0, y)` whose first trial step is at most `h0`: checks
+    /// the tolerances and the state, and zeroes the step counts. Advance it with
+    /// [`advance`](Dopri5::advance).
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidValue`] for a tolerance or `h0` that is not finite and
+    /// positive, [`DynamicsError::Diverged`] for a state that is.
+    pub fn start(
+        &mut self,
+        t0: f64,
+        h0: f64,
+        y: &StateVector,
+    ) -> Result<AdaptiveRun, DynamicsError> {
+        for (key, v) in [("rtol", self.rtol), ("atol", self.atol), ("dt", h0)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(DynamicsError::InvalidValue {
                     key: key.into(),
@@ -132,59 +154,102 @@ impl Dopri5 {
         self.accepted = 0;
         self.rejected = 0;
         check_divergence(t0, y)?;
-        observe(0, t0, y);
-        let mut t = t0;
-        let mut k1 = sys.derivative(t, y);
-        let mut h = dt_out.min(self.h_max);
-        for k in 1..=n {
-            let target = t0 + k as f64 * dt_out;
-            while t < target {
-                let last = target - t <= h * (1.0 + 1e-12);
-                let step = if last { target - t } else { h };
-                let (y1, k7, err) = self.trial(sys, t, y, &k1, step);
-                if err <= 1.0 && err.is_finite() {
-                    t = if last { target } else { t + step };
-                    *y = y1;
-                    finish_step(sys, y);
-                    check_divergence(t, y)?;
-                    k1 = if sys.planar() {
-                        sys.derivative(t, y)
-                    } else {
-                        k7
-                    };
-                    self.accepted += 1;
-                    let grow = if err == 0.0 {
-                        5.0
-                    } else {
-                        (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-                    };
-                    if !last || step >= h {
-                        h = (step * grow).min(self.h_max);
-                    }
+        Ok(AdaptiveRun {
+            t: t0,
+            h: h0.min(self.h_max),
+            k1: None,
+        })
+    }
+
+    /// Advances `y` to `target` (hit exactly; nothing happens if the run is already there)
+    /// under error control, and returns the time reached.
+    ///
+    /// # Errors
+    /// [`DynamicsError::Diverged`] on a non-finite or runaway state, or when the step falls
+    /// below `h_min`.
+    pub fn advance<S>(
+        &mut self,
+        run: &mut AdaptiveRun,
+        sys: &mut S,
+        y: &mut StateVector,
+        target: f64,
+    ) -> Result<f64, DynamicsError>
+    where
+        S: OdeSystem + ?Sized,
+    {
+        let (mut t, mut h) = (run.t, run.h);
+        let mut k1 = match run.k1.take() {
+            Some(k1) => k1,
+            None => sys.derivative(t, y),
+        };
+        while t < target {
+            let last = target - t <= h * (1.0 + 1e-12);
+            let step = if last { target - t } else { h };
+            let (y1, k7, err) = self.trial(sys, t, y, &k1, step);
+            if err <= 1.0 && err.is_finite() {
+                t = if last { target } else { t + step };
+                *y = y1;
+                finish_step(sys, y);
+                check_divergence(t, y)?;
+                k1 = if sys.planar() {
+                    sys.derivative(t, y)
                 } else {
-                    self.rejected += 1;
-                    let shrink = if err.is_finite() {
-                        (0.9 * err.powf(-0.25)).clamp(0.1, 0.9)
-                    } else {
-                        0.1
-                    };
-                    h = step * shrink;
-                    if h < self.h_min {
-                        return Err(DynamicsError::Diverged {
-                            time_s: t,
-                            variable: "step size",
-                            value: h,
-                            reason: format!(
-                                "below the minimum {} s at rtol {}",
-                                self.h_min, self.rtol
-                            ),
-                        });
-                    }
+                    k7
+                };
+                self.accepted += 1;
+                let grow = if err == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                };
+                if !last || step >= h {
+                    h = (step * grow).min(self.h_max);
+                }
+            } else {
+                self.rejected += 1;
+                let shrink = if err.is_finite() {
+                    (0.9 * err.powf(-0.25)).clamp(0.1, 0.9)
+                } else {
+                    0.1
+                };
+                h = step * shrink;
+                if h < self.h_min {
+                    return Err(DynamicsError::Diverged {
+                        time_s: t,
+                        variable: "step size",
+                        value: h,
+                        reason: format!("below the minimum {} s at rtol {}", self.h_min, self.rtol),
+                    });
                 }
             }
-            observe(k, t, y);
         }
-        Ok(())
+        *run = AdaptiveRun { t, h, k1: Some(k1) };
+        Ok(run.t)
+    }
+}
+
+/// Where an adaptive [`Dopri5`] run stands between calls of
+/// [`advance`](Dopri5::advance): the time, the next trial step, and the derivative at the
+/// current state (first-same-as-last).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdaptiveRun {
+    t: f64,
+    h: f64,
+    k1: Option<StateVector>,
+}
+
+impl AdaptiveRun {
+    /// The time reached, s.
+    #[must_use]
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
+    /// Forgets the derivative kept from the last step, so that the next
+    /// [`advance`](Dopri5::advance) evaluates it afresh: call it when the system changed
+    /// at the current time (a new joint command).
+    pub fn system_changed(&mut self) {
+        self.k1 = None;
     }
 }
 

@@ -28,6 +28,17 @@ pub trait Integrator {
     fn name(&self) -> &'static str;
 }
 
+impl<I: Integrator + ?Sized> Integrator for &mut I {
+    #[inline]
+    fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &mut StateVector, dt: f64) {
+        (**self).step(sys, t, y, dt);
+    }
+
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+}
+
 /// The classical fourth-order Runge-Kutta method (fixed step).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Rk4;

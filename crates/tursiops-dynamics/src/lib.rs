@@ -29,7 +29,7 @@ mod simulator;
 mod state;
 
 pub use body::{BodyDynamics, DynamicsOptions};
-pub use dopri5::Dopri5;
+pub use dopri5::{AdaptiveRun, Dopri5};
 pub use error::DynamicsError;
 pub use integrators::{
     Integrator, IntegratorKind, MAX_RATE_RAD_S, MAX_SPEED_M_S, OdeSystem, Rk4, SemiImplicitEuler,

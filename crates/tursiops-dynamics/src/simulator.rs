@@ -9,10 +9,14 @@ use crate::state::{State, StateVector};
 /// A robot swimming under a force model while its joints follow a gait: the right-hand
 /// side the integrators advance. Fins and head follow the gait kinematically (their
 /// inertia is lumped into the rigid body, as in the paper).
-pub struct Simulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> {
+///
+/// The gait is held by value; pass `&gait` to borrow one (a reference to a
+/// [`JointTrajectory`] is one), or own a trajectory that changes between steps and reach it
+/// through [`gait_mut`](Simulator::gait_mut).
+pub struct Simulator<'a, M: ForceModel + ?Sized, G: JointTrajectory> {
     robot: &'a Robot,
     model: &'a M,
-    gait: &'a G,
+    gait: G,
     dynamics: BodyDynamics,
     motions: Vec<JointMotion>,
     kinematics: Kinematics,
@@ -20,10 +24,10 @@ pub struct Simulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> {
     kinematics_time_s: f64,
 }
 
-impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G> {
+impl<'a, M: ForceModel + ?Sized, G: JointTrajectory> Simulator<'a, M, G> {
     /// Assembles the right-hand side; allocates its buffers once, here.
     #[must_use]
-    pub fn new(robot: &'a Robot, model: &'a M, gait: &'a G, dynamics: BodyDynamics) -> Self {
+    pub fn new(robot: &'a Robot, model: &'a M, gait: G, dynamics: BodyDynamics) -> Self {
         Simulator {
             robot,
             model,
@@ -45,6 +49,20 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
     #[must_use]
     pub fn robot(&self) -> &Robot {
         self.robot
+    }
+
+    /// The gait.
+    #[must_use]
+    pub fn gait(&self) -> &G {
+        &self.gait
+    }
+
+    /// The gait, to change between steps. The joint motions cached for the last time
+    /// evaluated are dropped, so the next evaluation samples the changed gait even at
+    /// that same time.
+    pub fn gait_mut(&mut self) -> &mut G {
+        self.kinematics_time_s = f64::NAN;
+        &mut self.gait
     }
 
     /// Updates the joint motions and kinematics for time `t` and returns the wrench on a
@@ -83,7 +101,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> Simulator<'a, M, G
     }
 }
 
-impl<M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> OdeSystem for Simulator<'_, M, G> {
+impl<M: ForceModel + ?Sized, G: JointTrajectory> OdeSystem for Simulator<'_, M, G> {
     #[inline]
     fn derivative(&mut self, t: f64, y: &StateVector) -> StateVector {
         let state = State(*y);

@@ -312,6 +312,16 @@ impl JointTrajectory for PatternGait {
     fn period_s(&self) -> f64 {
         self.period_s
     }
+
+    /// The caudal beat's period, or the pectoral fins' where they are faster.
+    fn fastest_period_s(&self) -> f64 {
+        let p = &self.params;
+        let mut fastest = p.caudal_frequency_hz;
+        if p.pattern.uses_fins() {
+            fastest = fastest.max(p.pectoral_frequency_hz);
+        }
+        1.0 / fastest
+    }
 }
 
 #[cfg(test)]

@@ -165,6 +165,20 @@ impl JointTrajectory for SinusoidalGait {
         self.period_s
     }
 
+    fn fastest_period_s(&self) -> f64 {
+        let fastest = self
+            .oscillators
+            .iter()
+            .filter(|o| o.amplitude_rad != 0.0)
+            .map(|o| o.frequency_hz)
+            .fold(0.0, f64::max);
+        if fastest > 0.0 {
+            1.0 / fastest
+        } else {
+            self.period_s
+        }
+    }
+
     fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
         let mut held = Some((0.0, 0.0));
         for o in self.oscillators.iter().filter(|o| o.joint == joint) {

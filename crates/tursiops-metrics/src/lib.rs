@@ -23,7 +23,9 @@
 //! ```
 
 mod circle;
+mod heading;
 mod turning;
 
 pub use circle::{Circle, fit_circle};
+pub use heading::{HeadingResponse, heading_response};
 pub use turning::{MetricsError, MetricsOptions, Path2, TurningMetrics, turning_metrics};

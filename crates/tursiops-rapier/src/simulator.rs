@@ -24,10 +24,14 @@ struct Driven {
 
 /// A robot swimming under a force model while its joints follow a gait, simulated by
 /// rapier as a multibody (see the crate documentation for the method).
-pub struct RapierSimulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> {
+///
+/// The gait is held by value: pass `&gait` to borrow one. The world is rebuilt (with a
+/// clone of the gait, which for a reference is the reference) when a joint the gait ramps
+/// to a held angle comes to rest.
+pub struct RapierSimulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + Clone> {
     robot: &'a Robot,
     model: &'a M,
-    gait: &'a G,
+    gait: G,
     options: RapierOptions,
     world: PhysicsWorld,
     multibody: MultibodyIndex,
@@ -58,7 +62,19 @@ pub struct RapierSimulator<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Siz
     ang: Vec3,
 }
 
-impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a, M, G> {
+impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + Clone> RapierSimulator<'a, M, G> {
+    /// The gait.
+    #[must_use]
+    pub fn gait(&self) -> &G {
+        &self.gait
+    }
+
+    /// The gait, to change between steps (a closed-loop drive whose commands change at
+    /// each control tick). The next step samples it.
+    pub fn gait_mut(&mut self) -> &mut G {
+        &mut self.gait
+    }
+
     /// Simulation time, s.
     #[must_use]
     pub fn time_s(&self) -> f64 {

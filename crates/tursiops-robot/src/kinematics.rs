@@ -43,6 +43,13 @@ pub trait JointTrajectory: Send + Sync {
     /// Period of one gait cycle, s (the averaging window of the turning metrics).
     fn period_s(&self) -> f64;
 
+    /// Period of the gait's fastest oscillation, s: what a fixed time step must resolve.
+    /// The default is [`period_s`](JointTrajectory::period_s), right for a gait of one
+    /// frequency; a gait of several says which is fastest.
+    fn fastest_period_s(&self) -> f64 {
+        self.period_s()
+    }
+
     /// The angle at which this gait holds `joint` for all time, if it does: the joint
     /// never moves, so a backend may treat it as fixed (the rapier backend merges the
     /// links it joins into one rigid body). `None` (the default, always correct) when the
@@ -67,6 +74,9 @@ impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
     fn period_s(&self) -> f64 {
         (**self).period_s()
     }
+    fn fastest_period_s(&self) -> f64 {
+        (**self).fastest_period_s()
+    }
     fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
         (**self).constant_angle(joint)
     }
@@ -81,6 +91,9 @@ impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
     }
     fn period_s(&self) -> f64 {
         (**self).period_s()
+    }
+    fn fastest_period_s(&self) -> f64 {
+        (**self).fastest_period_s()
     }
     fn constant_angle(&self, joint: crate::JointId) -> Option<f64> {
         (**self).constant_angle(joint)

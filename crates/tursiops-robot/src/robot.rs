@@ -47,6 +47,9 @@ pub struct Joint {
     pub origin: Isometry3<f64>,
     /// Rotation axis in the joint frame (unit).
     pub axis: Unit<Vector3<f64>>,
+    /// The URDF `<limit velocity>`, rad/s: the fastest the joint's actuator turns.
+    /// `None` for a fixed joint and for a velocity of 0 (no limit given).
+    pub velocity_limit_rad_s: Option<f64>,
 }
 
 impl Joint {
@@ -238,6 +241,8 @@ pub struct Robot {
     added_mass: AddedMass,
     head: Option<Head>,
     surfaces: Vec<Surface>,
+    /// The first-order lag of each joint's servo, s (indexed by `JointId`; 0 for none).
+    servo_lag_s: Vec<f64>,
     /// The files read: the hydro file and its URDF (none for texts given directly).
     files: Vec<PathBuf>,
     /// Identity of this description: unique per load, shared by clones (which cannot
@@ -249,6 +254,14 @@ pub struct Robot {
 static NEXT_ROBOT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl Robot {
+    /// The time constant of `joint`'s servo, s: a commanded joint follows its target as a
+    /// first-order lag with it (the hydro file's `[[servo]]` tables; 0, the default, is
+    /// an ideal servo, limited only by the URDF velocity).
+    #[must_use]
+    pub fn servo_lag_s(&self, joint: JointId) -> f64 {
+        self.servo_lag_s.get(joint.0).copied().unwrap_or(0.0)
+    }
+
     /// The fluid the robot swims in.
     #[must_use]
     pub fn fluid(&self) -> &Fluid {

@@ -14,6 +14,16 @@ pub(crate) struct HydroFile {
     pub head: Option<HeadSpec>,
     #[serde(default)]
     pub surface: Vec<SurfaceSpec>,
+    #[serde(default)]
+    pub servo: Vec<ServoSpec>,
+}
+
+/// A joint's actuator: its first-order lag.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ServoSpec {
+    pub joint: String,
+    pub lag_s: f64,
 }
 
 #[derive(Debug, Deserialize)]

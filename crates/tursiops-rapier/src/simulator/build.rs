@@ -16,7 +16,7 @@ use super::{Driven, RapierSimulator};
 use crate::RapierOptions;
 use crate::convert::{pose, v3, x_to};
 
-impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a, M, G> {
+impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + Clone> RapierSimulator<'a, M, G> {
     /// Builds the rapier world: one rigid body per link, multibody joints, the tank.
     ///
     /// # Errors
@@ -25,7 +25,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
     pub fn new(
         robot: &'a Robot,
         model: &'a M,
-        gait: &'a G,
+        gait: G,
         options: RapierOptions,
         start: &State,
     ) -> Result<Self, DynamicsError> {
@@ -43,7 +43,7 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
     pub(super) fn build(
         robot: &'a Robot,
         model: &'a M,
-        gait: &'a G,
+        gait: G,
         options: RapierOptions,
         start: &State,
         t0: f64,

@@ -10,7 +10,7 @@ use crate::convert::{pose, v3};
 
 const PASSES: usize = 3;
 
-impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a, M, G> {
+impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + Clone> RapierSimulator<'a, M, G> {
     /// Advances one step of `dt`.
     ///
     /// # Errors
@@ -152,32 +152,45 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + ?Sized> RapierSimulator<'a
         self.steps += 1;
         check_divergence(self.time_s, &self.state().0)?;
         if self.rebuild_at.is_some_and(|t_rest| self.time_s >= t_rest) {
-            // The joints that have come to rest ride on their parents from now on. The
-            // body's pose and twist carry over; the merged joints' rates are zero, so
-            // no momentum is lost.
-            let steps = self.steps;
-            let rates = self.joint_rates();
-            *self = Self::build(
-                self.robot,
-                self.model,
-                self.gait,
-                self.options,
-                &self.state(),
-                self.time_s,
-            )?;
-            self.steps = steps;
-            // The joints still driven keep their rates: the next step's momentum jump is
-            // measured from them, as without the rebuild.
-            if let Some(mb) = self
-                .world
-                .multibody_joints
-                .get_multibody_mut(self.multibody)
-            {
-                let mut g = mb.generalized_velocity_mut();
-                for (d, rate) in self.driven.iter().zip(&rates) {
-                    if let (Some(d), Some(rate)) = (d, rate) {
-                        g[d.dof] = *rate;
-                    }
+            self.rebuild()?;
+        }
+        Ok(())
+    }
+
+    /// Rebuilds the world at the current time from the gait as it now is: the joints it
+    /// holds still from now on ride on their parents, the others are driven. The body's
+    /// pose and twist and the driven joints' rates carry over. [`step`](Self::step) calls
+    /// it when a ramped joint comes to rest; call it after changing the gait through
+    /// [`gait_mut`](Self::gait_mut) so that joints it held start to move.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn rebuild(&mut self) -> Result<(), DynamicsError> {
+        // The joints that have come to rest ride on their parents from now on. The
+        // body's pose and twist carry over; the merged joints' rates are zero, so
+        // no momentum is lost.
+        let steps = self.steps;
+        let rates = self.joint_rates();
+        *self = Self::build(
+            self.robot,
+            self.model,
+            self.gait.clone(),
+            self.options,
+            &self.state(),
+            self.time_s,
+        )?;
+        self.steps = steps;
+        // The joints still driven keep their rates: the next step's momentum jump is
+        // measured from them, as without the rebuild.
+        if let Some(mb) = self
+            .world
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+        {
+            let mut g = mb.generalized_velocity_mut();
+            for (d, rate) in self.driven.iter().zip(&rates) {
+                if let (Some(d), Some(rate)) = (d, rate) {
+                    g[d.dof] = *rate;
                 }
             }
         }

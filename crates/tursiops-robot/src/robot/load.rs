@@ -246,6 +246,36 @@ impl Robot {
                 reynolds_length_m: positive(hp, &k("reynolds_length_m"), s.reynolds_length_m)?,
             });
         }
+        let mut servo_lag_s = vec![0.0; joints.len()];
+        for (i, sv) in file.servo.iter().enumerate() {
+            let key = format!("servo[{i}].joint");
+            let j = joints
+                .iter()
+                .position(|j| j.name == sv.joint)
+                .ok_or_else(|| RobotError::InvalidValue {
+                    path: hp.to_path_buf(),
+                    key: key.clone(),
+                    value: sv.joint.clone(),
+                    reason: format!("no such joint in {urdf_name}"),
+                })?;
+            if joints[j].kind == JointKind::Fixed {
+                return Err(RobotError::InvalidValue {
+                    path: hp.to_path_buf(),
+                    key,
+                    value: sv.joint.clone(),
+                    reason: "a fixed joint has no servo".into(),
+                });
+            }
+            if file.servo[..i].iter().any(|o| o.joint == sv.joint) {
+                return Err(RobotError::InvalidValue {
+                    path: hp.to_path_buf(),
+                    key,
+                    value: sv.joint.clone(),
+                    reason: "this joint already has a [[servo]] table".into(),
+                });
+            }
+            servo_lag_s[j] = non_negative(hp, &format!("servo[{i}].lag_s"), sv.lag_s)?;
+        }
         let robot = Robot {
             name: robot_name,
             source: source.to_string(),
@@ -256,6 +286,7 @@ impl Robot {
             added_mass,
             head,
             surfaces,
+            servo_lag_s,
             files: Vec::new(),
             id: NEXT_ROBOT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         };
@@ -458,9 +489,23 @@ fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joi
                     return Err(invalid(path, jkey("origin"), *v, "must be finite"));
                 }
             }
+            let velocity_limit_rad_s = match kind {
+                JointKind::Fixed => None,
+                _ if j.velocity == 0.0 => None,
+                _ if j.velocity.is_finite() && j.velocity > 0.0 => Some(j.velocity),
+                _ => {
+                    return Err(invalid(
+                        path,
+                        jkey("limit velocity"),
+                        j.velocity,
+                        "must be finite and positive (0 for no limit)",
+                    ));
+                }
+            };
             joints.push(Joint {
                 name: std::mem::take(&mut j.name).into_owned(),
                 kind,
+                velocity_limit_rad_s,
                 parent: LinkId(new_index[ends[ji].0]),
                 child: LinkId(new_index[o]),
                 origin: pose(&j.origin),

@@ -49,6 +49,7 @@ pub(crate) struct JointDescription<'a> {
     pub(crate) axis: u::Axis,
     pub(crate) lower: f64,
     pub(crate) upper: f64,
+    pub(crate) velocity: f64,
 }
 
 impl Description<'static> {
@@ -81,6 +82,7 @@ impl Description<'static> {
                     axis: j.axis,
                     lower: j.limit.lower,
                     upper: j.limit.upper,
+                    velocity: j.limit.velocity,
                 })
                 .collect(),
         }
@@ -410,6 +412,7 @@ impl<'a> Parser<'a> {
             axis: axis.unwrap_or_default(),
             lower: limit.lower,
             upper: limit.upper,
+            velocity: limit.velocity,
         })
     }
 }

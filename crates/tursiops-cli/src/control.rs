@@ -1,0 +1,205 @@
+//! Closed-loop commands: `simulate --heading-deg` and `track`.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use tursiops::control::{HeadingController, HeadingGains, WaypointController, WaypointStatus};
+use tursiops::metrics::heading_response;
+
+use crate::args::{SimulateArgs, TrackArgs};
+use crate::case::{Case, case};
+use crate::commands::{print_record, single, write_trajectory_csv};
+use crate::output::{RunRecord, check_output, write_atomic_with};
+
+/// The settling band of `--heading-deg`, degrees.
+const BAND_DEG: f64 = 3.0;
+
+#[derive(serde::Serialize)]
+struct HeadingRecord {
+    #[serde(flatten)]
+    run: RunRecord,
+    heading_target_deg: f64,
+    /// Target minus final heading, the short way, degrees.
+    heading_error_deg: f64,
+    /// When the heading entered the 3 deg band for good; `null` if it never did.
+    settling_time_s: Option<f64>,
+    overshoot_deg: f64,
+    clipped_commands: u64,
+    control_rate_hz: f64,
+}
+
+fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        bail!("{flag} {v}: must be finite and positive")
+    }
+}
+
+/// `simulate --heading-deg H`: the heading controller over the case's gait.
+pub fn simulate_heading(
+    a: &SimulateArgs,
+    case: &Case,
+    heading_deg: f64,
+) -> anyhow::Result<ExitCode> {
+    if !heading_deg.is_finite() {
+        bail!("--heading-deg {heading_deg}: must be finite");
+    }
+    let rate = positive("--control-rate", a.control_rate_hz)?;
+    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+    if let Some(out) = &a.out {
+        check_output("--out", out, &inputs)?;
+    }
+    let sim = case.simulation()?.control_rate_hz(rate);
+    let target = heading_deg.to_radians();
+    let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
+        .context("--heading-deg")?;
+    let result = sim.run_controlled(&mut controller)?;
+    if let Some(out) = &a.out {
+        write_atomic_with("--out", out, &inputs, |w| {
+            write_trajectory_csv(w, case, &result.trajectory, result.period_s)
+        })?;
+    }
+    let t = &result.trajectory;
+    let h = heading_response(&t.t_s, &t.yaw_rad, target, BAND_DEG.to_radians());
+    let rec = HeadingRecord {
+        run: case.record(&result),
+        heading_target_deg: heading_deg,
+        heading_error_deg: h.final_error_rad.to_degrees(),
+        settling_time_s: h.settling_time_s,
+        overshoot_deg: h.overshoot_rad.to_degrees(),
+        clipped_commands: result.clipped.total(),
+        control_rate_hz: rate,
+    };
+    if a.json {
+        outln!("{}", serde_json::to_string_pretty(&rec)?);
+    } else {
+        print_record(&rec.run)?;
+        outln!(
+            "  heading             target {:.2} deg, error at the end {:.2} deg",
+            rec.heading_target_deg,
+            rec.heading_error_deg
+        );
+        match rec.settling_time_s {
+            Some(s) => outln!(
+                "  settling            {s:.2} s into {BAND_DEG} deg, overshoot {:.2} deg",
+                rec.overshoot_deg
+            ),
+            None => outln!(
+                "  settling            NOT within {BAND_DEG} deg at the end, overshoot {:.2} deg",
+                rec.overshoot_deg
+            ),
+        }
+        outln!("  clipped commands    {}", rec.clipped_commands);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(serde::Serialize)]
+struct TrackRecord {
+    waypoints_reached: usize,
+    waypoints_total: usize,
+    /// When the last waypoint was reached, or the duration when it was not, s.
+    time_s: f64,
+    max_cross_track_m: f64,
+    /// Path length over time, m/s.
+    mean_speed_m_s: f64,
+    /// The path's extent in x and y, m.
+    extent_m: [f64; 2],
+    clipped_commands: u64,
+    model: String,
+    integrator: String,
+    control_rate_hz: f64,
+}
+
+/// `tursiops track`: waypoint following until the course is done or the duration ends.
+pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
+    let (base, lists) = case(&a.gait)?;
+    let (f, h) = single(&lists)?;
+    let case = base.with(f, h);
+    case.check("--freq")?;
+    let rate = positive("--control-rate", a.control_rate_hz)?;
+    let acceptance = positive("--acceptance-m", a.acceptance_m)?;
+    let lookahead = positive("--lookahead-m", a.lookahead_m)?;
+    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+    if let Some(out) = &a.out {
+        check_output("--out", out, &inputs)?;
+    }
+    let sim = case.simulation()?.control_rate_hz(rate);
+    let mut controller = WaypointController::new(
+        sim.robot(),
+        &a.waypoints.0,
+        acceptance,
+        lookahead,
+        HeadingGains::default(),
+    )
+    .context("--waypoints")?;
+    let mut run = sim.start()?;
+    while !run.is_finished() && !controller.is_done() {
+        run.control(&mut controller)?;
+        run.step()?;
+    }
+    let status: WaypointStatus = controller.status();
+    let time_s = status.finished_at_s.unwrap_or(run.time_s());
+    let clipped = run.clipped().total();
+    let period_s = run.period_s();
+    let trajectory = run.into_trajectory();
+    let t = &trajectory;
+    let mut length = 0.0;
+    for i in 1..t.len() {
+        length += (t.x_m[i] - t.x_m[i - 1]).hypot(t.y_m[i] - t.y_m[i - 1]);
+    }
+    let extent = |v: &[f64]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(*x), hi.max(*x))
+            });
+        hi - lo
+    };
+    let elapsed = t.t_s.last().copied().unwrap_or(0.0);
+    let rec = TrackRecord {
+        waypoints_reached: status.reached,
+        waypoints_total: status.total,
+        time_s,
+        max_cross_track_m: status.max_cross_track_m,
+        mean_speed_m_s: if elapsed > 0.0 { length / elapsed } else { 0.0 },
+        extent_m: [extent(&t.x_m), extent(&t.y_m)],
+        clipped_commands: clipped,
+        model: case.model.name.clone(),
+        integrator: case.integrator_name.to_string(),
+        control_rate_hz: rate,
+    };
+    if let Some(out) = &a.out {
+        write_atomic_with("--out", out, &inputs, |w| {
+            write_trajectory_csv(w, &case, &trajectory, period_s)
+        })?;
+    }
+    if a.json {
+        outln!("{}", serde_json::to_string_pretty(&rec)?);
+    } else {
+        outln!(
+            "waypoints           {} of {} reached{}",
+            rec.waypoints_reached,
+            rec.waypoints_total,
+            match status.finished_at_s {
+                Some(t) => format!(" at {t:.2} s"),
+                None => format!(" (not all in {:.1} s)", case.duration_s),
+            }
+        );
+        outln!("  max cross-track   {:.3} m", rec.max_cross_track_m);
+        outln!("  mean speed        {:.4} m/s", rec.mean_speed_m_s);
+        outln!(
+            "  extent            {:.2} m x {:.2} m",
+            rec.extent_m[0],
+            rec.extent_m[1]
+        );
+        outln!("  clipped commands  {}", rec.clipped_commands);
+    }
+    Ok(if controller.is_done() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

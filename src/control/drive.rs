@@ -1,0 +1,203 @@
+//! The joint motion of a controlled simulation: the gait, with the joints that have a
+//! command taken over by their servos.
+
+use tursiops_gait::PatternGait;
+use tursiops_robot::{JointId, JointKind, JointMotion, JointTrajectory, Robot};
+
+use super::JointCommand;
+use super::servo::{Segment, ServoLimits};
+
+/// The gait under the commands: a pattern the simulation built, or the user's trajectory.
+#[derive(Clone)]
+pub(crate) enum Base<'a> {
+    Pattern(Box<PatternGait>),
+    Custom(&'a dyn JointTrajectory),
+}
+
+impl Base<'_> {
+    fn get(&self) -> &dyn JointTrajectory {
+        match self {
+            Base::Pattern(g) => g,
+            Base::Custom(g) => *g,
+        }
+    }
+}
+
+/// A joint under a command: its servo's motion since the command.
+#[derive(Clone, Copy, Debug)]
+struct Active {
+    /// The time of the command, s.
+    t0: f64,
+    segment: Segment,
+    /// When the stroke under way at `t0` began (`-inf` for a joint at rest then).
+    stroke_start_s: f64,
+}
+
+impl Active {
+    /// The joint's motion at `t`, and when its stroke then began.
+    #[inline]
+    fn motion(&self, t: f64) -> (JointMotion, f64) {
+        let s = t - self.t0;
+        let (angle_rad, rate_rad_s) = self.segment.at(s);
+        let start = self
+            .segment
+            .last_reversal(s)
+            .map_or(self.stroke_start_s, |r| self.t0 + r);
+        let stroke_time_s = if rate_rad_s == 0.0 {
+            f64::INFINITY
+        } else {
+            t - start
+        };
+        let m = JointMotion {
+            angle_rad,
+            rate_rad_s,
+            stroke_time_s,
+        };
+        (m, start)
+    }
+}
+
+/// The gait with some joints commanded (a [`JointTrajectory`] over one control interval:
+/// the commands change only between steps).
+#[derive(Clone)]
+pub(crate) struct Drive<'a> {
+    base: Base<'a>,
+    limits: Vec<ServoLimits>,
+    active: Vec<Option<Active>>,
+    /// Whether any joint has been commanded since the start: the gait's promises of
+    /// joints held still no longer hold then.
+    commanded: bool,
+    /// The gait's motions at a command's time (preallocated).
+    scratch: Vec<JointMotion>,
+}
+
+/// How a command was clipped to the joint's limits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Clipped {
+    pub angle: bool,
+    pub rate: bool,
+}
+
+impl<'a> Drive<'a> {
+    pub(crate) fn new(robot: &Robot, base: Base<'a>) -> Drive<'a> {
+        let limits = robot
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let (lower_rad, upper_rad) = match j.kind {
+                    JointKind::Revolute {
+                        lower_rad,
+                        upper_rad,
+                    } => (lower_rad, upper_rad),
+                    _ => (f64::NEG_INFINITY, f64::INFINITY),
+                };
+                ServoLimits {
+                    lower_rad,
+                    upper_rad,
+                    velocity_rad_s: j.velocity_limit_rad_s.unwrap_or(f64::INFINITY),
+                    lag_s: robot.servo_lag_s(JointId(i)),
+                }
+            })
+            .collect();
+        let n = robot.joints().len();
+        Drive {
+            base,
+            limits,
+            active: vec![None; n],
+            commanded: false,
+            scratch: vec![JointMotion::default(); n],
+        }
+    }
+
+    /// Drops every command: the gait drives all joints again, as at the start.
+    pub(crate) fn clear(&mut self) {
+        self.active.iter_mut().for_each(|a| *a = None);
+        self.commanded = false;
+    }
+
+    /// The motion of `joint` at `t` as it stands (before a command at `t`).
+    fn current(&mut self, t: f64, joint: usize) -> (JointMotion, f64) {
+        match &self.active[joint] {
+            Some(a) => a.motion(t),
+            None => {
+                self.base.get().sample(t, &mut self.scratch);
+                let m = self.scratch[joint];
+                (m, t - m.stroke_time_s)
+            }
+        }
+    }
+
+    /// Hands `joint` to its servo from `t` on, with `command` clipped to the joint's
+    /// limits (angle, velocity); says what was clipped.
+    pub(crate) fn command(&mut self, t: f64, joint: JointId, command: JointCommand) -> Clipped {
+        let l = self.limits[joint.0];
+        let target = command.angle_rad.clamp(l.lower_rad, l.upper_rad);
+        let rate = command
+            .rate_rad_s
+            .clamp(-l.velocity_rad_s, l.velocity_rad_s);
+        let clipped = Clipped {
+            angle: target != command.angle_rad,
+            rate: rate != command.rate_rad_s,
+        };
+        let (now, start) = self.current(t, joint.0);
+        let theta0 = now.angle_rad.clamp(l.lower_rad, l.upper_rad);
+        let segment = Segment::new(theta0, target, rate, l);
+        let (_, next_rate) = segment.at(0.0);
+        // A stroke begins where the rate starts from rest or changes sign.
+        let continues = now.rate_rad_s * next_rate > 0.0 && start.is_finite();
+        self.active[joint.0] = Some(Active {
+            t0: t,
+            segment,
+            stroke_start_s: if continues { start } else { t },
+        });
+        self.commanded = true;
+        clipped
+    }
+
+    /// Whether a joint has been commanded since the start (or the last
+    /// [`clear`](Drive::clear)).
+    pub(crate) fn commanded(&self) -> bool {
+        self.commanded
+    }
+
+    /// Gives `joint` back to the gait.
+    pub(crate) fn release(&mut self, joint: JointId) {
+        self.active[joint.0] = None;
+    }
+}
+
+impl JointTrajectory for Drive<'_> {
+    #[inline]
+    fn sample(&self, t_s: f64, out: &mut [JointMotion]) {
+        self.base.get().sample(t_s, out);
+        if !self.commanded {
+            return;
+        }
+        for (m, a) in out.iter_mut().zip(&self.active) {
+            if let Some(a) = a {
+                *m = a.motion(t_s).0;
+            }
+        }
+    }
+
+    fn period_s(&self) -> f64 {
+        self.base.get().period_s()
+    }
+
+    fn constant_angle(&self, joint: JointId) -> Option<f64> {
+        if self.commanded {
+            None
+        } else {
+            self.base.get().constant_angle(joint)
+        }
+    }
+
+    fn held_from(&self, joint: JointId) -> Option<(f64, f64)> {
+        if self.commanded {
+            None
+        } else {
+            self.base.get().held_from(joint)
+        }
+    }
+}
