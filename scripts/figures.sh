@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates docs/figures/*.svg: the paper's Figs. 5-10 (yaw rate and radius against the
 # swept parameter) for Patterns I, II, III, IV-a and IV-b under the default (calibrated)
-# model, and the trajectory of a Pattern IV turn with its fitted circle.
+# model, the trajectory of a Pattern IV turn with its fitted circle, and a square course
+# of waypoints swum under closed-loop control.
 # Usage: bash scripts/figures.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,4 +18,6 @@ $T plot --pattern IV --head-deg 30 --freq 0.5,1,1.5,2 --duration 300 --svg "$out
 tmp=$(mktemp -d)
 $T simulate --pattern IV --head-deg 30 --freq 1 --out "$tmp/iv.csv" > /dev/null
 $T plot --trajectory "$tmp/iv.csv" --svg "$out/trajectory-IV.svg"
+$T track --waypoints "2,0;2,2;0,2;0,0" --out "$tmp/square.csv" > /dev/null
+$T plot --trajectory "$tmp/square.csv" --svg "$out/square-course.svg"
 rm -rf "$tmp"

@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use tursiops::dynamics::{
     BodyDynamics, Dopri5, DynamicsOptions, Integrator, Rk4, SemiImplicitEuler, Simulator, State,
@@ -16,12 +16,20 @@ use tursiops::{GaitParams, Pattern, PatternGait, Robot};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// This thread's allocations: the tests run in parallel, each counts its own.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: nothing to count while the thread's locals are torn down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 // SAFETY: forwards every call to the system allocator unchanged, only counting them.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -30,7 +38,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -40,9 +48,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 #[test]
@@ -81,4 +89,33 @@ fn native_step_loops_allocate_nothing() {
             .unwrap()
     });
     assert_eq!(n, 0, "Dormand-Prince allocated");
+}
+
+/// The stepping path too: a controller called at 50 Hz, its commands taken by the servos,
+/// the rows recorded into the trajectory's reserved capacity.
+#[test]
+fn the_controlled_step_loop_allocates_nothing() {
+    use tursiops::control::{HeadingController, HeadingGains};
+    for kind in [
+        tursiops::IntegratorKind::Rk4,
+        tursiops::IntegratorKind::Euler,
+        tursiops::IntegratorKind::Dopri5 {
+            rtol: 1e-8,
+            atol: 1e-10,
+        },
+    ] {
+        let sim = tursiops::Simulation::dolphin()
+            .unwrap()
+            .integrator(kind)
+            .duration_s(10.0);
+        let mut control =
+            HeadingController::new(sim.robot(), 2.0, HeadingGains::default()).unwrap();
+        let mut run = sim.start().unwrap();
+        // The counter sees this thread's allocations.
+        let probe = allocations_during(|| drop(std::hint::black_box(Vec::<u8>::with_capacity(8))));
+        assert_eq!(probe, 1);
+        let n = allocations_during(|| run.run(&mut control).unwrap());
+        assert_eq!(n, 0, "{kind:?}: the controlled loop allocated");
+        assert!(control.fins_turning().is_some(), "the fins took part");
+    }
 }

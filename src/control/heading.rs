@@ -6,9 +6,9 @@ use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot};
 use super::{Commands, ControlInput, Controller, JointCommand, angle_difference};
 
 /// The gains of a [`HeadingController`]. The defaults were tuned on the dolphin under the
-/// default model, swimming straight from rest: a 90 deg change settles within 3 deg in
-/// about 24 s with 8 deg of overshoot (README, "Closed-loop control"); `tests/control.rs`
-/// checks headings all round.
+/// default model, swimming straight from rest: changes of 20-175 deg settle within 3 deg
+/// in 17-31 s, overshooting by at most 12 deg (README, "Closed-loop control");
+/// `tests/control.rs` checks headings all round.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeadingGains {
     /// Head offset per radian of heading error (rad/rad). Default 2.0.
@@ -18,10 +18,11 @@ pub struct HeadingGains {
     /// The largest head offset commanded, rad. Default 35 deg (the joint's limit is 40).
     pub max_head_rad: f64,
     /// Heading error beyond which the pectoral fins flap as in Pattern IV, on the side
-    /// of the turn, rad. Default 40 deg; infinite to turn with the head alone (Pattern
+    /// of the turn, rad. Default 50 deg; infinite to turn with the head alone (Pattern
     /// III).
     pub fins_on_rad: f64,
-    /// Heading error below which the fins stop again (level fins), rad. Default 15 deg.
+    /// Heading error below which the fins stop again (level fins), rad. Default 35 deg:
+    /// stopping them early enough keeps the overshoot of a hard turn small.
     pub fins_off_rad: f64,
 }
 
@@ -31,8 +32,8 @@ impl Default for HeadingGains {
             heading: 2.0,
             yaw_rate_s: 3.0,
             max_head_rad: 35f64.to_radians(),
-            fins_on_rad: 40f64.to_radians(),
-            fins_off_rad: 15f64.to_radians(),
+            fins_on_rad: 50f64.to_radians(),
+            fins_off_rad: 35f64.to_radians(),
         }
     }
 }

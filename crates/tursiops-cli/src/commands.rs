@@ -31,12 +31,14 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// Writes the trajectory as CSV, with `# key=value` comments that `analyze` reads back.
+/// Writes the trajectory as CSV, with `# key=value` comments that `analyze` reads back
+/// (`meta`, more of them, each with a leading space).
 pub fn write_trajectory_csv(
     w: &mut dyn std::io::Write,
     case: &Case,
     t: &Trajectory,
     period_s: f64,
+    meta: &str,
 ) -> std::io::Result<()> {
     writeln!(
         w,
@@ -49,7 +51,7 @@ pub fn write_trajectory_csv(
     )?;
     writeln!(
         w,
-        "# period_s={} body_length_m={}",
+        "# period_s={} body_length_m={}{meta}",
         period_s,
         case.robot.body_length_m()
     )?;
@@ -98,7 +100,7 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let result = case.run()?;
     if let Some(out) = &a.out {
         write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &case, &result.trajectory, result.period_s)
+            write_trajectory_csv(w, &case, &result.trajectory, result.period_s, "")
         })?;
     }
     let rec = case.record(&result);

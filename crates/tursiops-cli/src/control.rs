@@ -58,7 +58,7 @@ pub fn simulate_heading(
     let result = sim.run_controlled(&mut controller)?;
     if let Some(out) = &a.out {
         write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, case, &result.trajectory, result.period_s)
+            write_trajectory_csv(w, case, &result.trajectory, result.period_s, "")
         })?;
     }
     let t = &result.trajectory;
@@ -172,8 +172,16 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         control_rate_hz: rate,
     };
     if let Some(out) = &a.out {
+        // The course, for `plot --trajectory` to draw.
+        let course: Vec<String> = a
+            .waypoints
+            .0
+            .iter()
+            .map(|w| format!("{},{}", w[0], w[1]))
+            .collect();
+        let meta = format!(" waypoints={}", course.join(";"));
         write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &case, &trajectory, period_s)
+            write_trajectory_csv(w, &case, &trajectory, period_s, &meta)
         })?;
     }
     if a.json {

@@ -54,6 +54,12 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
         .get("period_s")
         .and_then(|v| v.parse().ok())
         .unwrap_or(1.0);
+    // A course recorded by `track`: its waypoints, and no circle to fit.
+    let course: Option<Vec<(f64, f64)>> = rec.meta.get("waypoints").map(|w| {
+        crate::values::waypoints(w)
+            .map(|c| c.0.iter().map(|p| (p[0], p[1])).collect())
+            .unwrap_or_default()
+    });
     let (m, _, _) = metrics_of(&rec, path, Some(period), None)?;
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
@@ -67,7 +73,7 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
         y0 = y0.min(*y);
         y1 = y1.max(*y);
     }
-    let circle: Vec<(f64, f64)> = if m.radius_m.is_finite() {
+    let circle: Vec<(f64, f64)> = if m.radius_m.is_finite() && course.is_none() {
         (0..=360)
             .map(|k| {
                 let a = (k as f64).to_radians();
@@ -80,7 +86,7 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
     } else {
         Vec::new()
     };
-    for (x, y) in &circle {
+    for (x, y) in circle.iter().chain(course.iter().flatten()) {
         x0 = x0.min(*x);
         x1 = x1.max(*x);
         y0 = y0.min(*y);
@@ -92,7 +98,17 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
     {
         let root = SVGBackend::with_string(&mut out, (720, 720)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let title = if m.radius_m.is_finite() {
+        let name = path
+            .file_name()
+            .map(|f| f.to_string_lossy())
+            .unwrap_or_default();
+        let title = if let Some(c) = &course {
+            format!(
+                "{name}: a course of {} waypoints, speed {:.3} m/s",
+                c.len(),
+                m.speed_m_s
+            )
+        } else if m.radius_m.is_finite() {
             format!(
                 "{}: R = {:.3} m ({:.2} BL), yaw rate {:.3} rad/s",
                 path.file_name()
@@ -129,6 +145,17 @@ pub fn trajectory_svg(path: &Path) -> anyhow::Result<String> {
             .map_err(err)?
             .label("centre-of-mass path")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        if let Some(c) = &course {
+            let legs = std::iter::once((rec.x[0], rec.y[0])).chain(c.iter().copied());
+            chart
+                .draw_series(LineSeries::new(legs, RED.stroke_width(1)))
+                .map_err(err)?
+                .label("course (legs between waypoints)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+            chart
+                .draw_series(c.iter().map(|p| Circle::new(*p, 5, RED.filled())))
+                .map_err(err)?;
+        }
         if !circle.is_empty() {
             chart
                 .draw_series(LineSeries::new(circle, RED.stroke_width(1)))
