@@ -287,22 +287,22 @@ impl Case {
         if p.pattern.uses_fins() {
             positive(freq_source, p.pectoral_frequency_hz)?;
         }
-        // The fixed-step integrators must resolve the fastest oscillation of the gait: a
-        // step longer than an eighth of its period aliases the forcing (results without
-        // meaning that may or may not diverge).
-        if !matches!(self.integrator, IntegratorKind::Dopri5 { .. }) {
-            let mut fastest = p.caudal_frequency_hz;
-            if p.pattern.uses_fins() {
-                fastest = fastest.max(p.pectoral_frequency_hz);
-            }
-            let limit = 1.0 / (8.0 * fastest);
-            if self.dt_s > limit {
-                bail!(
-                    "--dt {}: too coarse for the gait: at most {limit:.4} s (an eighth of the fastest period, {:.4} s)",
-                    self.dt_s,
-                    1.0 / fastest
-                );
-            }
+        // The library's checks before a run (the time step against the gait's fastest
+        // oscillation among them), with its keys named as the flags that set them.
+        if let Err(e) = self.simulation()?.check() {
+            return Err(match e {
+                tursiops::Error::InvalidValue { key, value, reason } => {
+                    let flag = match key.as_str() {
+                        "dt_s" => "--dt",
+                        "duration_s" => "--duration",
+                        "initial_twist" => "--initial-twist",
+                        "tank" => "--tank",
+                        other => other,
+                    };
+                    anyhow::anyhow!("{flag} {value}: {reason}")
+                }
+                e => e.into(),
+            });
         }
         self.gait()?;
         Ok(())

@@ -834,3 +834,68 @@ fn work_precision_draws_a_users_rows_beside_its_own_and_refuses_rows_of_another_
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The heading case: 90 deg settles within 3 deg with less than 20 deg of
+/// overshoot, and -90 deg mirrors it.
+#[test]
+fn heading_control_settles_and_mirrors() {
+    let left = json(&["simulate", "--heading-deg", "90", "--json"]);
+    let right = json(&["simulate", "--heading-deg", "-90", "--json"]);
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}: {v}"));
+    assert!(f(&left, "heading_error_deg").abs() < 3.0, "{left}");
+    assert!(f(&left, "overshoot_deg") < 20.0, "{left}");
+    assert!(f(&left, "surge_m_s") > 0.0, "{left}");
+    let (sl, sr) = (f(&left, "settling_time_s"), f(&right, "settling_time_s"));
+    assert!((sl - sr).abs() <= 0.01 * sl, "{sl} against {sr}");
+    let (ol, or) = (f(&left, "overshoot_deg"), f(&right, "overshoot_deg"));
+    assert!((ol - or).abs() <= 0.01 * ol, "{ol} against {or}");
+    assert_eq!(left["clipped_commands"], 0);
+}
+
+/// `track` swims the square course inside the paper's tank footprint, and its CSV is
+/// one `analyze` and `plot --trajectory` read.
+#[test]
+fn track_reaches_the_square_course_and_writes_a_path_the_other_commands_read() {
+    let dir = std::env::temp_dir().join(format!("tursiops-track-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("square.csv");
+    let svg = dir.join("square.svg");
+    let r = json(&[
+        "track",
+        "--waypoints",
+        "2,0;2,2;0,2;0,0",
+        "--json",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(r["waypoints_reached"], 4, "{r}");
+    assert_eq!(r["waypoints_total"], 4);
+    let time = r["time_s"].as_f64().unwrap();
+    assert!(time > 0.0 && time < 300.0, "{r}");
+    let extent = &r["extent_m"];
+    assert!(
+        extent[0].as_f64().unwrap() < 6.0 && extent[1].as_f64().unwrap() < 4.0,
+        "{r}"
+    );
+    assert!(r["mean_speed_m_s"].as_f64().unwrap() > 0.05, "{r}");
+    let a = json(&["analyze", "--trajectory", csv.to_str().unwrap(), "--json"]);
+    assert!(a["speed_m_s"].as_f64().unwrap() > 0.05, "{a}");
+    let (code, _, err) = tursiops(&[
+        "plot",
+        "--trajectory",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::read_to_string(&svg)
+            .unwrap()
+            .contains("a course of 4 waypoints")
+    );
+    // A course it cannot finish in time: exit status 1, the partial count.
+    let (code, out, _) = tursiops(&["track", "--waypoints", "20,0", "--duration", "20", "--json"]);
+    assert_eq!(code, 1);
+    assert!(out.contains("\"waypoints_reached\": 0"), "{out}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
