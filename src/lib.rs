@@ -22,7 +22,8 @@
 //! | [`hydro`] | `tursiops-hydro` | [`ForceModel`], the quasi-steady, resistive and Lighthill theories, [`hydro::Composite`], model files ([`ModelSpec`]) |
 //! | [`dynamics`] | `tursiops-dynamics` | Kirchhoff equations with added mass, [`IntegratorKind`] |
 //! | [`gait`] | `tursiops-gait` | [`PatternGait`] (the paper's patterns), [`gait::SinusoidalGait`], gait files |
-//! | [`metrics`] | `tursiops-metrics` | [`metrics::turning_metrics`] of any planar path |
+//! | [`metrics`] | `tursiops-metrics` | [`metrics::turning_metrics`] of any planar path, [`metrics::heading_response`] |
+//! | [`control`] | (here) | joint commands, [`control::Controller`], heading and waypoint controllers |
 //! | `rapier` | `tursiops-rapier` | the rapier3d multibody backend, with the `rapier` feature |
 //!
 //! Validation against reported results and calibration are in the `tursiops-calibrate`
@@ -72,6 +73,22 @@
 //!     .build()?;
 //! let result = sim.custom_gait(Box::new(gait)).duration_s(20.0).run()?;
 //! assert!(result.metrics.surge_m_s > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! **Closed loop.** [`Simulation::start`] gives a [`Stepper`]: one control interval per
+//! step, the state and joints between steps, joint commands through the servos (URDF
+//! limits, the hydro file's lag). A [`control::Controller`] is called at every tick by
+//! [`Simulation::run_controlled`]; [`control::HeadingController`] and
+//! [`control::WaypointController`] use the paper's turning patterns as actuators:
+//!
+//! ```
+//! use tursiops::control::{HeadingController, HeadingGains};
+//! use tursiops::Simulation;
+//! let sim = Simulation::dolphin()?.duration_s(40.0);
+//! let mut control = HeadingController::new(sim.robot(), 0.8, HeadingGains::default())?;
+//! let result = sim.run_controlled(&mut control)?;
+//! assert!(result.trajectory.yaw_rad.last().unwrap() > &0.6);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!

@@ -67,6 +67,10 @@ pub(crate) struct Drive<'a> {
     /// Whether any joint has been commanded since the start: the gait's promises of
     /// joints held still no longer hold then.
     commanded: bool,
+    /// Whether each joint can move (not fixed).
+    movable: Vec<bool>,
+    /// Movable joints without a command: when none is left, the gait is not sampled.
+    on_gait: usize,
     /// The gait's motions at a command's time (preallocated).
     scratch: Vec<JointMotion>,
 }
@@ -101,11 +105,18 @@ impl<'a> Drive<'a> {
             })
             .collect();
         let n = robot.joints().len();
+        let movable: Vec<bool> = robot
+            .joints()
+            .iter()
+            .map(|j| j.kind != JointKind::Fixed)
+            .collect();
         Drive {
             base,
             limits,
             active: vec![None; n],
             commanded: false,
+            on_gait: movable.iter().filter(|m| **m).count(),
+            movable,
             scratch: vec![JointMotion::default(); n],
         }
     }
@@ -114,6 +125,7 @@ impl<'a> Drive<'a> {
     pub(crate) fn clear(&mut self) {
         self.active.iter_mut().for_each(|a| *a = None);
         self.commanded = false;
+        self.on_gait = self.movable.iter().filter(|m| **m).count();
     }
 
     /// The motion of `joint` at `t` as it stands (before a command at `t`).
@@ -130,7 +142,15 @@ impl<'a> Drive<'a> {
 
     /// Hands `joint` to its servo from `t` on, with `command` clipped to the joint's
     /// limits (angle, velocity); says what was clipped.
-    pub(crate) fn command(&mut self, t: f64, joint: JointId, command: JointCommand) -> Clipped {
+    /// An ideal servo joins the commanded reference within `horizon_s` (the control
+    /// interval) where its top speed allows.
+    pub(crate) fn command(
+        &mut self,
+        t: f64,
+        joint: JointId,
+        command: JointCommand,
+        horizon_s: f64,
+    ) -> Clipped {
         let l = self.limits[joint.0];
         let target = command.angle_rad.clamp(l.lower_rad, l.upper_rad);
         let rate = command
@@ -142,8 +162,11 @@ impl<'a> Drive<'a> {
         };
         let (now, start) = self.current(t, joint.0);
         let theta0 = now.angle_rad.clamp(l.lower_rad, l.upper_rad);
-        let segment = Segment::new(theta0, target, rate, l);
+        let segment = Segment::new(theta0, now.rate_rad_s, target, rate, l, horizon_s);
         let (_, next_rate) = segment.at(0.0);
+        if self.active[joint.0].is_none() && self.movable[joint.0] {
+            self.on_gait -= 1;
+        }
         // A stroke begins where the rate starts from rest or changes sign.
         let continues = now.rate_rad_s * next_rate > 0.0 && start.is_finite();
         self.active[joint.0] = Some(Active {
@@ -163,20 +186,30 @@ impl<'a> Drive<'a> {
 
     /// Gives `joint` back to the gait.
     pub(crate) fn release(&mut self, joint: JointId) {
-        self.active[joint.0] = None;
+        if self.active[joint.0].take().is_some() && self.movable[joint.0] {
+            self.on_gait += 1;
+        }
     }
 }
 
 impl JointTrajectory for Drive<'_> {
     #[inline]
     fn sample(&self, t_s: f64, out: &mut [JointMotion]) {
-        self.base.get().sample(t_s, out);
         if !self.commanded {
+            self.base.get().sample(t_s, out);
             return;
         }
+        // Every joint that moves under a command: the gait has nothing left to say (the
+        // fixed joints are at rest, as a gait leaves them).
+        let gait = self.on_gait > 0;
+        if gait {
+            self.base.get().sample(t_s, out);
+        }
         for (m, a) in out.iter_mut().zip(&self.active) {
-            if let Some(a) = a {
-                *m = a.motion(t_s).0;
+            match a {
+                Some(a) => *m = a.motion(t_s).0,
+                None if !gait => *m = JointMotion::default(),
+                None => {}
             }
         }
     }

@@ -7,7 +7,7 @@ use super::{Commands, ControlInput, Controller, JointCommand, angle_difference};
 
 /// The gains of a [`HeadingController`]. The defaults were tuned on the dolphin under the
 /// default model, swimming straight from rest: changes of 20-175 deg settle within 3 deg
-/// in 17-31 s, overshooting by at most 12 deg (README, "Closed-loop control");
+/// in 18-31 s, overshooting by at most 11.4 deg (README, "Closed-loop control");
 /// `tests/control.rs` checks headings all round.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeadingGains {
@@ -21,8 +21,7 @@ pub struct HeadingGains {
     /// of the turn, rad. Default 50 deg; infinite to turn with the head alone (Pattern
     /// III).
     pub fins_on_rad: f64,
-    /// Heading error below which the fins stop again (level fins), rad. Default 35 deg:
-    /// stopping them early enough keeps the overshoot of a hard turn small.
+    /// Heading error below which the fins stop again (level fins), rad. Default 35 deg.
     pub fins_off_rad: f64,
 }
 

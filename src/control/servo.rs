@@ -42,12 +42,25 @@ pub(crate) struct Segment {
     s1: f64,
     /// Tracking error at `s1` (lag only).
     e1: f64,
+    /// The ideal servo's blend onto the reference: offset and its rate at the command,
+    /// and the interval `T` (0 when there is no blend).
+    d0: f64,
+    d0_rate: f64,
+    horizon: f64,
 }
 
 impl Segment {
-    /// The motion from `theta0` towards a command already clipped to `limits` (target
-    /// within the angle limits, `|rate| <= v_max`).
-    pub(crate) fn new(theta0: f64, target: f64, rate: f64, limits: ServoLimits) -> Segment {
+    /// The motion from `theta0` (moving at `rate0`) towards a command already clipped to
+    /// `limits` (target within the angle limits, `|rate| <= v_max`); an ideal servo joins
+    /// the reference within `horizon_s` where it can.
+    pub(crate) fn new(
+        theta0: f64,
+        rate0: f64,
+        target: f64,
+        rate: f64,
+        limits: ServoLimits,
+        horizon_s: f64,
+    ) -> Segment {
         let v = limits.velocity_rad_s;
         let tau = limits.lag_s;
         let e0 = target - theta0;
@@ -59,7 +72,22 @@ impl Segment {
             sigma: 0.0,
             s1: 0.0,
             e1: e0,
+            d0: 0.0,
+            d0_rate: 0.0,
+            horizon: 0.0,
         };
+        let (d0, d0_rate) = (-e0, rate0 - rate);
+        let blend_fits = horizon_s > 0.0
+            && d0.is_finite()
+            && d0_rate.is_finite()
+            && rate.abs() + 1.5 * d0.abs() / horizon_s + d0_rate.abs() <= v;
+        if tau == 0.0 && (d0 != 0.0 || d0_rate != 0.0) && blend_fits {
+            seg.e1 = 0.0;
+            seg.d0 = d0;
+            seg.d0_rate = d0_rate;
+            seg.horizon = horizon_s;
+            return seg;
+        }
         if tau > 0.0 {
             if e0.abs() > v * tau {
                 let sigma = v.copysign(e0);
@@ -93,6 +121,18 @@ impl Segment {
         }
         let tau = self.limits.lag_s;
         let r = self.target + self.rate * s;
+        if s < self.horizon {
+            let t = self.horizon;
+            let u = s / t;
+            let (h00, h10) = (
+                (2.0 * u - 3.0) * u * u + 1.0,
+                ((u - 2.0) * u + 1.0) * u,
+            );
+            let (dh00, dh10) = (6.0 * (u - 1.0) * u, (3.0 * u - 4.0) * u + 1.0);
+            let d = h00 * self.d0 + h10 * t * self.d0_rate;
+            let dd = dh00 * self.d0 / t + dh10 * self.d0_rate;
+            return (r + d, self.rate + dd);
+        }
         if tau > 0.0 {
             let d = s - self.s1;
             let decay = (-d / tau).exp();
@@ -118,6 +158,9 @@ impl Segment {
 
     /// The last time in `(0, s]` at which the rate changes sign, if it does.
     pub(crate) fn last_reversal(&self, s: f64) -> Option<f64> {
+        if self.horizon > 0.0 {
+            return self.blend_reversal(s);
+        }
         let tau = self.limits.lag_s;
         let mut last = None;
         // Slewing, then tracking: a reversal at the switch.
@@ -140,6 +183,33 @@ impl Segment {
             }
         }
         last
+    }
+}
+
+impl Segment {
+    /// The last sign change of the blend's rate in `(0, s]`: the rate
+    /// `omega_c + h00'(u) d0 / T + h10'(u) d0'` is a quadratic in `u`, constant after `T`.
+    fn blend_reversal(&self, s: f64) -> Option<f64> {
+        let t = self.horizon;
+        let (d, dr, w) = (self.d0 / t, self.d0_rate, self.rate);
+        // a u^2 + b u + c = 0.
+        let (a, b, c) = (6.0 * d + 3.0 * dr, -6.0 * d - 4.0 * dr, dr + w);
+        let u_max = (s / t).min(1.0);
+        let mut roots = [f64::NAN; 2];
+        if a.abs() > 1e-300 {
+            let disc = b * b - 4.0 * a * c;
+            if disc > 0.0 {
+                let q = -0.5 * (b + disc.sqrt().copysign(b));
+                roots = [q / a, c / q];
+            }
+        } else if b != 0.0 {
+            roots[0] = -c / b;
+        }
+        roots
+            .into_iter()
+            .filter(|u| *u > 0.0 && *u <= u_max)
+            .map(|u| u * t)
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
     }
 }
 
@@ -184,7 +254,7 @@ mod tests {
             (0.0, 0.8, 0.5, 2.0, 0.02),  // runs into the upper stop
         ] {
             let l = limits(v, tau);
-            let seg = Segment::new(theta0, target, rate, l);
+            let seg = Segment::new(theta0, 0.0, target, rate, l, 0.0);
             for s in [0.01, 0.05, 0.1, 0.2, 0.4] {
                 let (got, _) = seg.at(s);
                 let want = integrated(theta0, target, rate, l, s);
@@ -203,7 +273,7 @@ mod tests {
             (0.3, -0.2, 1.0, 0.1),
             (0.2, -0.1, 2.0, 0.0),
         ] {
-            let seg = Segment::new(theta0, target, rate, limits(3.0, tau));
+            let seg = Segment::new(theta0, 0.0, target, rate, limits(3.0, tau), 0.0);
             for i in 1..400 {
                 let s = i as f64 * 1e-3;
                 let h = 1e-7;
@@ -218,14 +288,38 @@ mod tests {
     }
 
     #[test]
+    fn the_blend_joins_the_reference_with_a_continuous_rate() {
+        let l = limits(15.0, 0.0);
+        // Off by 0.01 rad and 0.5 rad/s from a reference moving at 1 rad/s.
+        let seg = Segment::new(0.21, 1.5, 0.2, 1.0, l, 0.02);
+        let (a0, w0) = seg.at(0.0);
+        assert!((a0 - 0.21).abs() < 1e-15 && (w0 - 1.5).abs() < 1e-12);
+        let (a1, w1) = seg.at(0.02);
+        assert!((a1 - 0.22).abs() < 1e-12 && (w1 - 1.0).abs() < 1e-12);
+        for i in 1..200 {
+            let s = i as f64 * 1e-4;
+            let h = 1e-8;
+            let fd = (seg.at(s + h).0 - seg.at(s - h).0) / (2.0 * h);
+            assert!((fd - seg.at(s).1).abs() < 1e-5, "at {s}");
+        }
+        // Too far to blend at 15 rad/s within 20 ms: it slews.
+        let far = Segment::new(0.0, 0.0, 0.5, 0.0, l, 0.02);
+        assert_eq!(far.at(0.01).1, 15.0);
+        // A reversal inside the blend: from 2 rad/s to a reference moving at -1 rad/s.
+        let rev = Segment::new(0.0, 2.0, 0.0, -1.0, l, 0.05);
+        let s = rev.last_reversal(0.05).expect("reverses");
+        assert!(rev.at(s - 1e-7).1 > 0.0 && rev.at(s + 1e-7).1 < 0.0, "{s}");
+    }
+
+    #[test]
     fn a_reversal_is_found_where_the_rate_changes_sign() {
-        let seg = Segment::new(0.3, -0.2, 1.0, limits(3.0, 0.1));
+        let seg = Segment::new(0.3, 0.0, -0.2, 1.0, limits(3.0, 0.1), 0.0);
         let s = seg.last_reversal(1.0).expect("the rate reverses");
         let (_, before) = seg.at(s - 1e-6);
         let (_, after) = seg.at(s + 1e-6);
         assert!(before < 0.0 && after > 0.0, "{before} {after} at {s}");
         assert_eq!(
-            Segment::new(0.0, 0.5, 0.0, limits(3.0, 0.05)).last_reversal(1.0),
+            Segment::new(0.0, 0.0, 0.5, 0.0, limits(3.0, 0.05), 0.0).last_reversal(1.0),
             None
         );
     }

@@ -512,6 +512,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             return Ok(());
         }
         let t = self.time_s();
+        let horizon = self.control_every as f64 * self.sim.dt_s;
         let first = !self.drive().commanded();
         let pending = &mut self.commands.pending;
         let drive = match &mut self.backend {
@@ -529,7 +530,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
                 Pending::Keep => {}
                 Pending::Release => drive.release(JointId(j)),
                 Pending::Set(c) => {
-                    let c = drive.command(t, JointId(j), c);
+                    let c = drive.command(t, JointId(j), c, horizon);
                     self.clipped.angle += u64::from(c.angle);
                     self.clipped.rate += u64::from(c.rate);
                 }
