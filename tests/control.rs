@@ -359,3 +359,27 @@ fn the_square_course_is_done_inside_the_paper_tank() {
     };
     assert!(span(&t.x_m) < 6.0 && span(&t.y_m) < 4.0);
 }
+
+/// Every gait still works through the control path: the standard Pattern IV gait as an
+/// open-loop controller, each joint through its servo at 50 Hz, turns as the gait driving
+/// the joints directly does.
+#[test]
+fn a_gait_through_the_servos_turns_as_the_gait_itself() {
+    let gait = tursiops::work_precision::standard_gait();
+    let sim = Simulation::dolphin().unwrap().gait(gait).duration_s(60.0);
+    let direct = sim.run().unwrap().metrics;
+    let mut open =
+        tursiops::control::OpenLoop::new(sim.robot(), PatternGait::new(sim.robot(), gait).unwrap());
+    let through = sim.run_controlled(&mut open).unwrap();
+    assert_eq!(through.clipped.total(), 0);
+    let (a, b) = (direct.yaw_rate_rad_s, through.metrics.yaw_rate_rad_s);
+    assert!(
+        (a - b).abs() < 0.03 * a,
+        "yaw rate {a} direct, {b} through the servos"
+    );
+    let (a, b) = (direct.surge_m_s, through.metrics.surge_m_s);
+    assert!(
+        (a - b).abs() < 0.03 * a,
+        "surge {a} direct, {b} through the servos"
+    );
+}

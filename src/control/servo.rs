@@ -124,10 +124,7 @@ impl Segment {
         if s < self.horizon {
             let t = self.horizon;
             let u = s / t;
-            let (h00, h10) = (
-                (2.0 * u - 3.0) * u * u + 1.0,
-                ((u - 2.0) * u + 1.0) * u,
-            );
+            let (h00, h10) = ((2.0 * u - 3.0) * u * u + 1.0, ((u - 2.0) * u + 1.0) * u);
             let (dh00, dh10) = (6.0 * (u - 1.0) * u, (3.0 * u - 4.0) * u + 1.0);
             let d = h00 * self.d0 + h10 * t * self.d0_rate;
             let dd = dh00 * self.d0 / t + dh10 * self.d0_rate;
