@@ -442,6 +442,11 @@ pub struct SimulateArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    /// More columns in the `--out` CSV: a comma list of `attitude` (roll_rad, pitch_rad,
+    /// w_m_s, p_rad_s, q_rad_s), `joints` (each joint's NAME_rad and NAME_rad_s) and
+    /// `forces` (each force component's body-frame wrench, COMPONENT_x_n ... _n_n_m).
+    #[arg(long, value_name = "attitude,joints,forces", default_value = "", hide_default_value = true, value_parser = values::record)]
+    pub record: values::RecordArg,
     /// Turn to this world heading and hold it, degrees counter-clockwise from the start
     /// heading's x axis: the heading controller drives the head (and the pectoral fins
     /// in hard turns) over the gait's caudal beat. Adds the heading error at the end,
@@ -503,6 +508,11 @@ pub struct TrackArgs {
     /// --trajectory` read it).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// More columns in the `--out` CSV: a comma list of `attitude` (roll_rad, pitch_rad,
+    /// w_m_s, p_rad_s, q_rad_s), `joints` (each joint's NAME_rad and NAME_rad_s) and
+    /// `forces` (each force component's body-frame wrench, COMPONENT_x_n ... _n_n_m).
+    #[arg(long, value_name = "attitude,joints,forces", default_value = "", hide_default_value = true, value_parser = values::record)]
+    pub record: values::RecordArg,
     /// Print JSON: `waypoints_reached`, `waypoints_total`, `time_s`,
     /// `max_cross_track_m`, `mean_speed_m_s`, `extent_m`.
     #[arg(long)]

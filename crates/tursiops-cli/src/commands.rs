@@ -55,12 +55,33 @@ pub fn write_trajectory_csv(
         period_s,
         case.robot.body_length_m()
     )?;
-    writeln!(
-        w,
-        "t_s,x_m,y_m,z_m,yaw_rad,u_m_s,v_m_s,r_rad_s,kinetic_energy_j"
-    )?;
+    // The columns `Record` added, when it did.
+    let name = |s: &str| -> String {
+        s.chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+            .collect()
+    };
+    let mut header = String::from("t_s,x_m,y_m,z_m,yaw_rad,u_m_s,v_m_s,r_rad_s,kinetic_energy_j");
+    let attitude = !t.roll_rad.is_empty();
+    if attitude {
+        header.push_str(",roll_rad,pitch_rad,w_m_s,p_rad_s,q_rad_s");
+    }
+    let joints = case.robot.joints();
+    if !t.joint_angle_rad.is_empty() {
+        for j in joints {
+            let n = name(&j.name);
+            header.push_str(&format!(",{n}_rad,{n}_rad_s"));
+        }
+    }
+    for c in &t.forces {
+        let n = name(&c.name);
+        for axis in ["x_n", "y_n", "z_n", "k_n_m", "m_n_m", "n_n_m"] {
+            header.push_str(&format!(",{n}_{axis}"));
+        }
+    }
+    writeln!(w, "{header}")?;
     for i in 0..t.len() {
-        writeln!(
+        write!(
             w,
             "{},{},{},{},{},{},{},{},{}",
             t.t_s[i],
@@ -73,6 +94,22 @@ pub fn write_trajectory_csv(
             t.r_rad_s[i],
             t.kinetic_energy_j[i]
         )?;
+        if attitude {
+            write!(
+                w,
+                ",{},{},{},{},{}",
+                t.roll_rad[i], t.pitch_rad[i], t.w_m_s[i], t.p_rad_s[i], t.q_rad_s[i]
+            )?;
+        }
+        for (a, r) in t.joint_angle_rad.iter().zip(&t.joint_rate_rad_s) {
+            write!(w, ",{},{}", a[i], r[i])?;
+        }
+        for c in &t.forces {
+            for v in &c.wrench[i] {
+                write!(w, ",{v}")?;
+            }
+        }
+        writeln!(w)?;
     }
     Ok(())
 }
@@ -90,6 +127,7 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
+    crate::control::record_needs_out(&a.record, a.out.as_deref())?;
     if let Some(heading) = a.heading_deg {
         return crate::control::simulate_heading(&a, &case, heading);
     }
@@ -97,7 +135,7 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &a.out {
         check_output("--out", out, &inputs)?;
     }
-    let result = case.run()?;
+    let result = case.simulation()?.record(a.record.0).run()?;
     if let Some(out) = &a.out {
         write_atomic_with("--out", out, &inputs, |w| {
             write_trajectory_csv(w, &case, &result.trajectory, result.period_s, "")

@@ -11,6 +11,7 @@ use crate::args::{SimulateArgs, TrackArgs};
 use crate::case::{Case, case};
 use crate::commands::{print_record, single, write_trajectory_csv};
 use crate::output::{RunRecord, check_output, write_atomic_with};
+use crate::values::RecordArg;
 
 /// The settling band of `--heading-deg`, degrees.
 const BAND_DEG: f64 = 3.0;
@@ -27,6 +28,14 @@ struct HeadingRecord {
     overshoot_deg: f64,
     clipped_commands: u64,
     control_rate_hz: f64,
+}
+
+/// `--record` names columns of the `--out` file: refused without one.
+pub fn record_needs_out(record: &RecordArg, out: Option<&Path>) -> anyhow::Result<()> {
+    if record.0 != tursiops::Record::default() && out.is_none() {
+        bail!("--record: the columns go into the --out CSV; give --out FILE.csv");
+    }
+    Ok(())
 }
 
 fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
@@ -51,7 +60,7 @@ pub fn simulate_heading(
     if let Some(out) = &a.out {
         check_output("--out", out, &inputs)?;
     }
-    let sim = case.simulation()?.control_rate_hz(rate);
+    let sim = case.simulation()?.control_rate_hz(rate).record(a.record.0);
     let target = heading_deg.to_radians();
     let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
         .context("--heading-deg")?;
@@ -119,6 +128,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
     case.check("--freq")?;
+    record_needs_out(&a.record, a.out.as_deref())?;
     let rate = positive("--control-rate", a.control_rate_hz)?;
     let acceptance = positive("--acceptance-m", a.acceptance_m)?;
     let lookahead = positive("--lookahead-m", a.lookahead_m)?;
@@ -126,7 +136,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &a.out {
         check_output("--out", out, &inputs)?;
     }
-    let sim = case.simulation()?.control_rate_hz(rate);
+    let sim = case.simulation()?.control_rate_hz(rate).record(a.record.0);
     let mut controller = WaypointController::new(
         sim.robot(),
         &a.waypoints.0,

@@ -56,6 +56,28 @@ pub fn state(s: &str) -> Result<Six, String> {
     numbers::<6>(s, "u,v,w,p,q,r").map(Six)
 }
 
+/// What `--out` records beside the path (`--record`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RecordArg(pub tursiops::Record);
+
+/// `attitude,joints,forces`, any of them (empty: none).
+pub fn record(s: &str) -> Result<RecordArg, String> {
+    let mut r = tursiops::Record::default();
+    for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
+        match item {
+            "attitude" => r.attitude = true,
+            "joints" => r.joints = true,
+            "forces" => r.forces = true,
+            other => {
+                return Err(format!(
+                    "`{other}`: expected a comma list of attitude, joints, forces"
+                ));
+            }
+        }
+    }
+    Ok(RecordArg(r))
+}
+
 /// A course of waypoints, world x, y in metres.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Course(pub Vec<[f64; 2]>);

@@ -899,3 +899,55 @@ fn track_reaches_the_square_course_and_writes_a_path_the_other_commands_read() {
     assert!(out.contains("\"waypoints_reached\": 0"), "{out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--record` adds the attitude, every joint and the force breakdown to the CSV, which
+/// `analyze` still reads; closed-loop control runs on the rapier multibody in the paper's
+/// tank too.
+#[test]
+fn recorded_columns_reach_the_csv_and_control_runs_on_rapier_in_the_tank() {
+    let dir = std::env::temp_dir().join(format!("tursiops-record-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let (code, _, err) = tursiops(&[
+        "simulate",
+        "--heading-deg",
+        "45",
+        "--duration",
+        "4",
+        "--record",
+        "attitude,joints,forces",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for column in [
+        "roll_rad",
+        "q_rad_s",
+        "head_yaw_rad",
+        "pectoral_left_flap_rad_s",
+    ] {
+        assert!(header.contains(&column), "{column} in {header:?}");
+    }
+    assert!(header.iter().any(|c| c.ends_with("_n_n_m")), "{header:?}");
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(row.len(), header.len());
+    let a = json(&["analyze", "--trajectory", csv.to_str().unwrap(), "--json"]);
+    assert!(a["samples"].as_u64().unwrap() > 300, "{a}");
+    let r = json(&[
+        "simulate",
+        "--heading-deg",
+        "30",
+        "--integrator",
+        "rapier",
+        "--tank",
+        "paper",
+        "--duration",
+        "30",
+        "--json",
+    ]);
+    assert!(r["heading_error_deg"].as_f64().unwrap().abs() < 10.0, "{r}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
