@@ -179,7 +179,9 @@ impl<'a> Drive<'a> {
     }
 
     /// Whether a joint has been commanded since the start (or the last
-    /// [`clear`](Drive::clear)).
+    /// [`clear`](Drive::clear)): the rapier world, built with the joints the gait held
+    /// merged, is rebuilt at the first command.
+    #[cfg(feature = "rapier")]
     pub(crate) fn commanded(&self) -> bool {
         self.commanded
     }

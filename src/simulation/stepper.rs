@@ -419,7 +419,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             #[cfg(feature = "rapier")]
             Backend::Rapier(r) => r.gait(),
         };
-        self.recorder.record(self.sim, drive, 0, 0.0, &y);
+        self.recorder.record(self.sim, drive, 0.0, &y);
     }
 
     /// Calls `sink` with each named component of the force model's wrench (body frame,
@@ -513,6 +513,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
         }
         let t = self.time_s();
         let horizon = self.control_every as f64 * self.sim.dt_s;
+        #[cfg(feature = "rapier")]
         let first = !self.drive().commanded();
         let pending = &mut self.commands.pending;
         let drive = match &mut self.backend {
@@ -541,7 +542,6 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             // Joints the gait held still were merged into their parents: drive them.
             r.rebuild()?;
         }
-        let _ = first;
         Ok(())
     }
 
@@ -617,7 +617,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
                                 };
                                 let t = dopri.advance(run, &mut counted, y, target)?;
                                 if recorded {
-                                    recorder.record(sim, counted.inner.gait(), k, t, y);
+                                    recorder.record(sim, counted.inner.gait(), t, y);
                                 }
                             }
                             Ok(())
@@ -633,7 +633,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
                     r.step()?;
                     if k.is_multiple_of(every) || k == steps {
                         let s = r.state();
-                        recorder.record(sim, r.gait(), k, r.time_s(), &s.0);
+                        recorder.record(sim, r.gait(), r.time_s(), &s.0);
                     }
                 }
                 *y = r.state().0;
@@ -664,7 +664,7 @@ fn fixed<I: Integrator + ?Sized>(
         let t1 = n as f64 * dt;
         check_divergence(t1, y)?;
         if n.is_multiple_of(recorder.every) || n == recorder.steps {
-            recorder.record(sim, sys.inner.gait(), n, t1, y);
+            recorder.record(sim, sys.inner.gait(), t1, y);
         }
     }
     Ok(())
@@ -683,7 +683,7 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn record(&mut self, sim: &Simulation, drive: &Drive<'_>, _n: usize, t: f64, y: &StateVector) {
+    fn record(&mut self, sim: &Simulation, drive: &Drive<'_>, t: f64, y: &StateVector) {
         let s = State(*y);
         let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
         let traj = &mut self.trajectory;

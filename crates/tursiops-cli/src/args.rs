@@ -436,17 +436,11 @@ pub struct StabilityArgs {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub gait: GaitArgs,
-    /// Write the trajectory as CSV.
-    #[arg(long, value_name = "FILE.csv")]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: OutArgs,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// More columns in the `--out` CSV: a comma list of `attitude` (roll_rad, pitch_rad,
-    /// w_m_s, p_rad_s, q_rad_s), `joints` (each joint's NAME_rad and NAME_rad_s) and
-    /// `forces` (each force component's body-frame wrench, COMPONENT_x_n ... _n_n_m).
-    #[arg(long, value_name = "attitude,joints,forces", default_value = "", hide_default_value = true, value_parser = values::record)]
-    pub record: values::RecordArg,
     /// Turn to this world heading and hold it, degrees counter-clockwise from the start
     /// heading's x axis: the heading controller drives the head (and the pectoral fins
     /// in hard turns) over the gait's caudal beat. Adds the heading error at the end,
@@ -465,6 +459,19 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     pub control_rate_hz: f64,
+}
+
+/// The trajectory CSV of `simulate` and `track`.
+#[derive(Debug, Args)]
+pub struct OutArgs {
+    /// Write the trajectory as CSV (`analyze` and `plot --trajectory` read it).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// More columns in the `--out` CSV: a comma list of `attitude` (roll_rad, pitch_rad,
+    /// w_m_s, p_rad_s, q_rad_s), `joints` (each joint's NAME_rad and NAME_rad_s) and
+    /// `forces` (each force component's body-frame wrench, COMPONENT_x_n ... _n_n_m).
+    #[arg(long, value_name = "attitude,joints,forces", default_value = "", hide_default_value = true, value_parser = values::record)]
+    pub record: values::RecordArg,
 }
 
 #[derive(Debug, Args)]
@@ -504,15 +511,8 @@ pub struct TrackArgs {
         allow_negative_numbers = true
     )]
     pub control_rate_hz: f64,
-    /// Write the trajectory as CSV (as `simulate --out`: `analyze` and `plot
-    /// --trajectory` read it).
-    #[arg(long, value_name = "FILE.csv")]
-    pub out: Option<PathBuf>,
-    /// More columns in the `--out` CSV: a comma list of `attitude` (roll_rad, pitch_rad,
-    /// w_m_s, p_rad_s, q_rad_s), `joints` (each joint's NAME_rad and NAME_rad_s) and
-    /// `forces` (each force component's body-frame wrench, COMPONENT_x_n ... _n_n_m).
-    #[arg(long, value_name = "attitude,joints,forces", default_value = "", hide_default_value = true, value_parser = values::record)]
-    pub record: values::RecordArg,
+    #[command(flatten)]
+    pub output: OutArgs,
     /// Print JSON: `waypoints_reached`, `waypoints_total`, `time_s`,
     /// `max_cross_track_m`, `mean_speed_m_s`, `extent_m`.
     #[arg(long)]

@@ -127,16 +127,16 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
-    crate::control::record_needs_out(&a.record, a.out.as_deref())?;
+    crate::control::record_needs_out(&a.output)?;
     if let Some(heading) = a.heading_deg {
         return crate::control::simulate_heading(&a, &case, heading);
     }
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;
     }
-    let result = case.simulation()?.record(a.record.0).run()?;
-    if let Some(out) = &a.out {
+    let result = case.simulation()?.record(a.output.record.0).run()?;
+    if let Some(out) = &a.output.out {
         write_atomic_with("--out", out, &inputs, |w| {
             write_trajectory_csv(w, &case, &result.trajectory, result.period_s, "")
         })?;

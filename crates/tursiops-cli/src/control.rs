@@ -7,11 +7,10 @@ use anyhow::{Context, bail};
 use tursiops::control::{HeadingController, HeadingGains, WaypointController, WaypointStatus};
 use tursiops::metrics::heading_response;
 
-use crate::args::{SimulateArgs, TrackArgs};
+use crate::args::{OutArgs, SimulateArgs, TrackArgs};
 use crate::case::{Case, case};
 use crate::commands::{print_record, single, write_trajectory_csv};
 use crate::output::{RunRecord, check_output, write_atomic_with};
-use crate::values::RecordArg;
 
 /// The settling band of `--heading-deg`, degrees.
 const BAND_DEG: f64 = 3.0;
@@ -31,8 +30,8 @@ struct HeadingRecord {
 }
 
 /// `--record` names columns of the `--out` file: refused without one.
-pub fn record_needs_out(record: &RecordArg, out: Option<&Path>) -> anyhow::Result<()> {
-    if record.0 != tursiops::Record::default() && out.is_none() {
+pub fn record_needs_out(output: &OutArgs) -> anyhow::Result<()> {
+    if output.record.0 != tursiops::Record::default() && output.out.is_none() {
         bail!("--record: the columns go into the --out CSV; give --out FILE.csv");
     }
     Ok(())
@@ -57,15 +56,18 @@ pub fn simulate_heading(
     }
     let rate = positive("--control-rate", a.control_rate_hz)?;
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;
     }
-    let sim = case.simulation()?.control_rate_hz(rate).record(a.record.0);
+    let sim = case
+        .simulation()?
+        .control_rate_hz(rate)
+        .record(a.output.record.0);
     let target = heading_deg.to_radians();
     let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
         .context("--heading-deg")?;
     let result = sim.run_controlled(&mut controller)?;
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.output.out {
         write_atomic_with("--out", out, &inputs, |w| {
             write_trajectory_csv(w, case, &result.trajectory, result.period_s, "")
         })?;
@@ -128,15 +130,18 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
     case.check("--freq")?;
-    record_needs_out(&a.record, a.out.as_deref())?;
+    record_needs_out(&a.output)?;
     let rate = positive("--control-rate", a.control_rate_hz)?;
     let acceptance = positive("--acceptance-m", a.acceptance_m)?;
     let lookahead = positive("--lookahead-m", a.lookahead_m)?;
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;
     }
-    let sim = case.simulation()?.control_rate_hz(rate).record(a.record.0);
+    let sim = case
+        .simulation()?
+        .control_rate_hz(rate)
+        .record(a.output.record.0);
     let mut controller = WaypointController::new(
         sim.robot(),
         &a.waypoints.0,
@@ -181,7 +186,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         integrator: case.integrator_name.to_string(),
         control_rate_hz: rate,
     };
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.output.out {
         // The course, for `plot --trajectory` to draw.
         let course: Vec<String> = a
             .waypoints
