@@ -289,18 +289,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
                 value: format!("{}", joint.0),
                 reason: format!("the robot has {} joints", self.joints.len()),
             })?;
-        for (key, v) in [
-            ("angle_rad", command.angle_rad),
-            ("rate_rad_s", command.rate_rad_s),
-        ] {
-            if !v.is_finite() {
-                return Err(Error::InvalidValue {
-                    key: format!("command to `{name}`: {key}"),
-                    value: format!("{v}"),
-                    reason: "must be finite".into(),
-                });
-            }
-        }
+        finite_command(name, &command)?;
         self.commands.set(joint, command);
         Ok(())
     }
@@ -321,18 +310,10 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             joints: &self.joints,
             robot: &self.sim.robot,
         };
-        let mut commands = std::mem::replace(&mut self.commands, Commands::new(0));
-        controller.command(&input, &mut commands);
-        self.commands = commands;
-        for (j, p) in self.commands.pending.iter().enumerate() {
-            if let Pending::Set(c) = p
-                && !(c.angle_rad.is_finite() && c.rate_rad_s.is_finite())
-            {
-                return Err(Error::InvalidValue {
-                    key: format!("command to `{}`", self.sim.robot.joints()[j].name),
-                    value: format!("({}, {})", c.angle_rad, c.rate_rad_s),
-                    reason: "the target angle and rate must be finite".into(),
-                });
+        controller.command(&input, &mut self.commands);
+        for (joint, p) in self.sim.robot.joints().iter().zip(&self.commands.pending) {
+            if let Pending::Set(c) = p {
+                finite_command(&joint.name, c)?;
             }
         }
         Ok(())
@@ -643,6 +624,23 @@ impl<'a, I: Integrator> Stepper<'a, I> {
         *n = end;
         Ok(())
     }
+}
+
+/// A command's target angle and rate must be finite.
+fn finite_command(joint: &str, command: &JointCommand) -> Result<(), Error> {
+    for (key, v) in [
+        ("angle_rad", command.angle_rad),
+        ("rate_rad_s", command.rate_rad_s),
+    ] {
+        if !v.is_finite() {
+            return Err(Error::InvalidValue {
+                key: format!("command to `{joint}`: {key}"),
+                value: format!("{v}"),
+                reason: "must be finite".into(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Fixed steps from grid step `from` to `to`, recording on the way.

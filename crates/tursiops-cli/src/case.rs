@@ -29,7 +29,7 @@ pub fn load_model_spec(model: &ModelArg) -> anyhow::Result<ModelSpec> {
     })
 }
 
-fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
+pub fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {

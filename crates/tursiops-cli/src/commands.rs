@@ -127,10 +127,10 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
-    crate::control::record_needs_out(&a.output)?;
     if let Some(heading) = a.heading_deg {
         return crate::control::simulate_heading(&a, &case, heading);
     }
+    crate::control::record_needs_out(&a.output)?;
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
     if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;

@@ -4,11 +4,12 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
+use tursiops::Simulation;
 use tursiops::control::{HeadingController, HeadingGains, WaypointController, WaypointStatus};
 use tursiops::metrics::heading_response;
 
 use crate::args::{OutArgs, SimulateArgs, TrackArgs};
-use crate::case::{Case, case};
+use crate::case::{Case, case, positive};
 use crate::commands::{print_record, single, write_trajectory_csv};
 use crate::output::{RunRecord, check_output, write_atomic_with};
 
@@ -37,12 +38,25 @@ pub fn record_needs_out(output: &OutArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        bail!("{flag} {v}: must be finite and positive")
+/// What both closed-loop commands set up: the control rate checked, the output file
+/// checked before the run, and the case's simulation at that rate recording what
+/// `--record` asks for. Also returns the files the run reads.
+fn controlled<'c>(
+    case: &'c Case,
+    output: &OutArgs,
+    control_rate_hz: f64,
+) -> anyhow::Result<(Simulation, Vec<&'c Path>)> {
+    record_needs_out(output)?;
+    let rate = positive("--control-rate", control_rate_hz)?;
+    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+    if let Some(out) = &output.out {
+        check_output("--out", out, &inputs)?;
     }
+    let sim = case
+        .simulation()?
+        .control_rate_hz(rate)
+        .record(output.record.0);
+    Ok((sim, inputs))
 }
 
 /// `simulate --heading-deg H`: the heading controller over the case's gait.
@@ -54,15 +68,7 @@ pub fn simulate_heading(
     if !heading_deg.is_finite() {
         bail!("--heading-deg {heading_deg}: must be finite");
     }
-    let rate = positive("--control-rate", a.control_rate_hz)?;
-    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-    if let Some(out) = &a.output.out {
-        check_output("--out", out, &inputs)?;
-    }
-    let sim = case
-        .simulation()?
-        .control_rate_hz(rate)
-        .record(a.output.record.0);
+    let (sim, inputs) = controlled(case, &a.output, a.control_rate_hz)?;
     let target = heading_deg.to_radians();
     let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
         .context("--heading-deg")?;
@@ -81,7 +87,7 @@ pub fn simulate_heading(
         settling_time_s: h.settling_time_s,
         overshoot_deg: h.overshoot_rad.to_degrees(),
         clipped_commands: result.clipped.total(),
-        control_rate_hz: rate,
+        control_rate_hz: a.control_rate_hz,
     };
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&rec)?);
@@ -129,19 +135,9 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
-    case.check("--freq")?;
-    record_needs_out(&a.output)?;
-    let rate = positive("--control-rate", a.control_rate_hz)?;
     let acceptance = positive("--acceptance-m", a.acceptance_m)?;
     let lookahead = positive("--lookahead-m", a.lookahead_m)?;
-    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-    if let Some(out) = &a.output.out {
-        check_output("--out", out, &inputs)?;
-    }
-    let sim = case
-        .simulation()?
-        .control_rate_hz(rate)
-        .record(a.output.record.0);
+    let (sim, inputs) = controlled(&case, &a.output, a.control_rate_hz)?;
     let mut controller = WaypointController::new(
         sim.robot(),
         &a.waypoints.0,
@@ -184,7 +180,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         clipped_commands: clipped,
         model: case.model.name.clone(),
         integrator: case.integrator_name.to_string(),
-        control_rate_hz: rate,
+        control_rate_hz: a.control_rate_hz,
     };
     if let Some(out) = &a.output.out {
         // The course, for `plot --trajectory` to draw.
