@@ -436,7 +436,21 @@ impl<'a, I: Integrator> Stepper<'a, I> {
     ///
     /// # Errors
     /// [`Error::Metrics`] when the path is too short for the metrics.
-    pub fn finish(self) -> Result<SimulationResult, Error> {
+    pub fn finish(mut self) -> Result<SimulationResult, Error> {
+        let traj = std::mem::take(&mut self.recorder.trajectory);
+        self.result_of(traj)
+    }
+
+    /// What [`finish`](Stepper::finish) would return now, the run going on (a copy of
+    /// the trajectory so far).
+    ///
+    /// # Errors
+    /// [`Error::Metrics`] when the path is too short for the metrics.
+    pub fn result(&self) -> Result<SimulationResult, Error> {
+        self.result_of(self.recorder.trajectory.clone())
+    }
+
+    fn result_of(&self, traj: Trajectory) -> Result<SimulationResult, Error> {
         let final_state = State(self.y);
         let e0 = self.dynamics.kinetic_energy(
             &self.start.linear_velocity(),
@@ -447,7 +461,6 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             &final_state.angular_velocity(),
         );
         let period = self.period_s();
-        let traj = self.recorder.trajectory;
         let metrics = turning_metrics(
             &Path2 {
                 t: &traj.t_s,

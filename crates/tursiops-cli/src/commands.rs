@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use serde_json::json;
-use tursiops::Trajectory;
 use tursiops::robot::JointKind;
+use tursiops::{SimulationResult, Trajectory};
 
 use crate::args::{
     BenchArgs, Cli, Command, CompareArgs, IntegratorArg, RobotArgs, SimulateArgs, StabilityArgs,
@@ -123,34 +123,73 @@ pub fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
     Ok((lists.freq_hz[0], lists.head_deg[0]))
 }
 
-fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
+/// What `simulate` computed: the case, the run and the record its `--json` prints.
+pub struct Simulated {
+    pub case: Case,
+    pub result: SimulationResult,
+    pub record: SimRecord,
+}
+
+/// The `--json` record of `simulate`: the run's, with the heading response after
+/// `--heading-deg`.
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+pub enum SimRecord {
+    Open(RunRecord),
+    Heading(crate::control::HeadingRecord),
+}
+
+/// The single case `simulate` runs, every flag checked (the `--out` file aside).
+pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
     if let Some(heading) = a.heading_deg {
-        return crate::control::simulate_heading(&a, &case, heading);
+        crate::control::check_heading(a, &case, heading)?;
     }
+    Ok(case)
+}
+
+/// Runs a case of [`simulate_case`], recording the `--record` columns.
+pub fn run_simulate(a: &SimulateArgs, case: Case) -> anyhow::Result<Simulated> {
+    if let Some(heading) = a.heading_deg {
+        return crate::control::run_heading(a, case, heading);
+    }
+    let result = case.simulation()?.record(a.output.record.0).run()?;
+    Ok(Simulated {
+        record: SimRecord::Open(case.record(&result)),
+        case,
+        result,
+    })
+}
+
+fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
+    let case = simulate_case(&a)?;
     crate::control::record_needs_out(&a.output)?;
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
     if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;
     }
-    let result = case.simulation()?.record(a.output.record.0).run()?;
+    let s = run_simulate(&a, case.clone())?;
     if let Some(out) = &a.output.out {
         write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &case, &result.trajectory, result.period_s, "")
+            write_trajectory_csv(w, &s.case, &s.result.trajectory, s.result.period_s, "")
         })?;
     }
-    let rec = case.record(&result);
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&rec)?);
-    } else {
-        print_record(&rec)?;
-        if !rec.settled {
-            eprintln!(
-                "tursiops: warning: the yaw rate did not settle; metrics are of the last half of the run"
-            );
+        outln!("{}", serde_json::to_string_pretty(&s.record)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    match &s.record {
+        SimRecord::Open(rec) => {
+            print_record(rec)?;
+            if !rec.settled {
+                eprintln!(
+                    "tursiops: warning: the yaw rate did not settle; metrics are of the last half of the run"
+                );
+            }
         }
+        SimRecord::Heading(rec) => crate::control::print_heading(rec)?,
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -10,16 +10,16 @@ use tursiops::metrics::heading_response;
 
 use crate::args::{OutArgs, SimulateArgs, TrackArgs};
 use crate::case::{Case, case, positive};
-use crate::commands::{print_record, single, write_trajectory_csv};
+use crate::commands::{SimRecord, Simulated, print_record, single, write_trajectory_csv};
 use crate::output::{RunRecord, check_output, write_atomic_with};
 
 /// The settling band of `--heading-deg`, degrees.
 const BAND_DEG: f64 = 3.0;
 
 #[derive(serde::Serialize)]
-struct HeadingRecord {
+pub struct HeadingRecord {
     #[serde(flatten)]
-    run: RunRecord,
+    pub run: RunRecord,
     heading_target_deg: f64,
     /// Target minus final heading, the short way, degrees.
     heading_error_deg: f64,
@@ -59,28 +59,31 @@ fn controlled<'c>(
     Ok((sim, inputs))
 }
 
-/// `simulate --heading-deg H`: the heading controller over the case's gait.
-pub fn simulate_heading(
-    a: &SimulateArgs,
-    case: &Case,
-    heading_deg: f64,
-) -> anyhow::Result<ExitCode> {
+/// The checks of `--heading-deg H` and `--control-rate` before a run.
+pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow::Result<()> {
     if !heading_deg.is_finite() {
         bail!("--heading-deg {heading_deg}: must be finite");
     }
-    let (sim, inputs) = controlled(case, &a.output, a.control_rate_hz)?;
+    positive("--control-rate", a.control_rate_hz)?;
+    HeadingController::new(&case.robot, 0.0, HeadingGains::default()).context("--heading-deg")?;
+    Ok(())
+}
+
+/// `simulate --heading-deg H`: the heading controller over the case's gait (checked by
+/// [`check_heading`]).
+pub fn run_heading(a: &SimulateArgs, case: Case, heading_deg: f64) -> anyhow::Result<Simulated> {
+    let rate = positive("--control-rate", a.control_rate_hz)?;
+    let sim = case
+        .simulation()?
+        .control_rate_hz(rate)
+        .record(a.output.record.0);
     let target = heading_deg.to_radians();
     let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
         .context("--heading-deg")?;
     let result = sim.run_controlled(&mut controller)?;
-    if let Some(out) = &a.output.out {
-        write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, case, &result.trajectory, result.period_s, "")
-        })?;
-    }
     let t = &result.trajectory;
     let h = heading_response(&t.t_s, &t.yaw_rad, target, BAND_DEG.to_radians());
-    let rec = HeadingRecord {
+    let record = HeadingRecord {
         run: case.record(&result),
         heading_target_deg: heading_deg,
         heading_error_deg: h.final_error_rad.to_degrees(),
@@ -89,28 +92,33 @@ pub fn simulate_heading(
         clipped_commands: result.clipped.total(),
         control_rate_hz: a.control_rate_hz,
     };
-    if a.json {
-        outln!("{}", serde_json::to_string_pretty(&rec)?);
-    } else {
-        print_record(&rec.run)?;
-        outln!(
-            "  heading             target {:.2} deg, error at the end {:.2} deg",
-            rec.heading_target_deg,
-            rec.heading_error_deg
-        );
-        match rec.settling_time_s {
-            Some(s) => outln!(
-                "  settling            {s:.2} s into {BAND_DEG} deg, overshoot {:.2} deg",
-                rec.overshoot_deg
-            ),
-            None => outln!(
-                "  settling            NOT within {BAND_DEG} deg at the end, overshoot {:.2} deg",
-                rec.overshoot_deg
-            ),
-        }
-        outln!("  clipped commands    {}", rec.clipped_commands);
+    Ok(Simulated {
+        case,
+        result,
+        record: SimRecord::Heading(record),
+    })
+}
+
+/// The text output of `simulate --heading-deg`.
+pub fn print_heading(rec: &HeadingRecord) -> std::io::Result<()> {
+    print_record(&rec.run)?;
+    outln!(
+        "  heading             target {:.2} deg, error at the end {:.2} deg",
+        rec.heading_target_deg,
+        rec.heading_error_deg
+    );
+    match rec.settling_time_s {
+        Some(s) => outln!(
+            "  settling            {s:.2} s into {BAND_DEG} deg, overshoot {:.2} deg",
+            rec.overshoot_deg
+        ),
+        None => outln!(
+            "  settling            NOT within {BAND_DEG} deg at the end, overshoot {:.2} deg",
+            rec.overshoot_deg
+        ),
     }
-    Ok(ExitCode::SUCCESS)
+    outln!("  clipped commands    {}", rec.clipped_commands);
+    Ok(())
 }
 
 #[derive(serde::Serialize)]

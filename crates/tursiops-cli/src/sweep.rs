@@ -306,7 +306,7 @@ fn toml_tables(text: &str, path: &Path) -> anyhow::Result<Vec<(String, toml::Tab
 
 /// A case that did not run to its metrics: its settings and the reason, one line.
 #[derive(Debug, Serialize)]
-struct FailedCase {
+pub struct FailedCase {
     pattern: String,
     direction: String,
     model: String,
@@ -338,6 +338,11 @@ struct Row<'a> {
 }
 
 fn failed(c: &Case, e: &anyhow::Error) -> FailedCase {
+    failure_row(c, &format!("{e:#}").replace('\n', " "))
+}
+
+/// The row of a case that failed with `message`: its settings and the message.
+pub fn failure_row(c: &Case, message: &str) -> FailedCase {
     FailedCase {
         pattern: c.params.pattern.label().to_string(),
         direction: format!("{:?}", c.params.direction).to_lowercase(),
@@ -347,7 +352,7 @@ fn failed(c: &Case, e: &anyhow::Error) -> FailedCase {
         head_offset_deg: angle_deg(c.params.head_offset_rad),
         duration_s: c.duration_s,
         dt_s: c.dt_s,
-        error: format!("{e:#}").replace('\n', " "),
+        error: message.to_string(),
     }
 }
 

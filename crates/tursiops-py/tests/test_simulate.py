@@ -1,0 +1,113 @@
+"""tursiops.simulate against the command line: same records, same messages."""
+
+import csv
+import io
+import math
+
+import numpy as np
+import pytest
+
+import tursiops
+
+
+def test_simulate_returns_the_cli_record_bit_for_bit(cli_json):
+    py = tursiops.simulate(pattern="III", head_deg=20, duration=60)
+    assert py == cli_json("simulate", "--pattern", "III", "--head-deg", "20", "--duration", "60", "--json")
+    assert py["yaw_rate_rad_s"] > 0.1  # head to the left: a left turn
+
+
+def test_every_keyword_is_a_cli_option_and_numbers_round_trip(cli_json):
+    kw = dict(
+        pattern="IV",
+        freq=1.25,
+        head_deg=-17.5,
+        duration=20.0,
+        dt=0.002,
+        direction="right",
+        integrator="dopri5",
+        rtol=1e-7,
+        caudal_amp_deg=25,
+        initial_twist=(0.1, 0.0, 0.0, 0.0, 0.0, 0.01),
+    )
+    args = ["simulate", "--json", "--pattern", "IV", "--freq", "1.25", "--head-deg=-17.5",
+            "--duration", "20", "--dt", "0.002", "--direction", "right",
+            "--integrator", "dopri5", "--rtol", "1e-7", "--caudal-amp-deg", "25",
+            "--initial-twist", "0.1,0,0,0,0,0.01"]
+    assert tursiops.simulate(**kw) == cli_json(*args)
+
+
+def test_heading_control_record_matches_the_cli(cli_json):
+    py = tursiops.simulate(heading_deg=60, duration=30)
+    assert py == cli_json("simulate", "--heading-deg", "60", "--duration", "30", "--json")
+    assert {"heading_error_deg", "settling_time_s", "overshoot_deg"} <= set(py)
+
+
+@pytest.mark.parametrize(
+    "kwargs, args",
+    [
+        (dict(duration=-1), ["--duration=-1"]),
+        (dict(pattern="V"), ["--pattern", "V"]),
+        (dict(freq=[1, 2]), ["--freq", "1,2"]),
+        (dict(model="no/such/model.toml"), ["--model", "no/such/model.toml"]),
+        (dict(integrator="leapfrog"), ["--integrator", "leapfrog"]),
+        (dict(dt=0.5, duration=10), ["--dt", "0.5", "--duration", "10"]),
+        (dict(tank="paper"), ["--tank", "paper"]),
+        (dict(freq=math.nan, pattern="I"), ["--freq", "NaN", "--pattern", "I"]),
+    ],
+)
+def test_bad_input_raises_value_error_with_the_cli_message(kwargs, args, cli_error):
+    with pytest.raises(ValueError) as e:
+        tursiops.simulate(**kwargs)
+    message = cli_error("simulate", *args)
+    # The CLI names the value as typed; Python typed it as repr() gives it.
+    assert str(e.value) == message.replace("'NaN'", "'nan'").replace("`NaN`", "`nan`")
+    with pytest.raises(ValueError):
+        tursiops.check(**kwargs)
+
+
+def test_python_level_mistakes_are_type_errors():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'head'"):
+        tursiops.simulate(head=20)
+    with pytest.raises(TypeError, match="six_dof"):
+        tursiops.simulate(six_dof="yes")
+    with pytest.raises(TypeError, match="duration"):
+        tursiops.simulate(duration=True)
+    with pytest.raises(TypeError, match="dict"):
+        tursiops.simulate(freq={"a": 1})
+
+
+def test_the_output_options_are_not_keywords():
+    for k in ("out", "json"):
+        assert k not in tursiops.options()
+        with pytest.raises(TypeError):
+            tursiops.simulate(**{k: "x"})
+    assert "head_deg" in tursiops.options() and tursiops.options()["head_deg"]
+
+
+def test_a_failed_run_raises_runtime_error():
+    # Half a second is shorter than the metrics' averaging needs.
+    with pytest.raises(RuntimeError):
+        tursiops.simulate(duration=0.5)
+
+
+def test_trajectory_is_the_cli_csv(cli, tmp_path):
+    py = tursiops.simulate(pattern="I", duration=10, trajectory=True, record=["attitude", "joints"])
+    out = tmp_path / "run.csv"
+    code, _, err = cli("simulate", "--pattern", "I", "--duration", "10", "--out", out, "--record", "attitude,joints")
+    assert code == 0, err
+    lines = [l for l in out.read_text().splitlines() if not l.startswith("#")]
+    rows = list(csv.DictReader(io.StringIO("\n".join(lines))))
+    t = py["trajectory"]
+    assert set(t) == set(rows[0])
+    for k, v in t.items():
+        assert isinstance(v, np.ndarray) and v.dtype == np.float64
+        assert v.tolist() == [float(r[k]) for r in rows], k
+    assert np.all(np.isfinite(np.stack(list(t.values()))))
+    assert "trajectory" not in tursiops.simulate(pattern="I", duration=10)
+
+
+def test_mirror_symmetry_through_the_bindings():
+    left = tursiops.simulate(pattern="IV", head_deg=30, duration=30, trajectory=True)
+    right = tursiops.simulate(pattern="IV", head_deg=30, duration=30, direction="right", trajectory=True)
+    assert right["yaw_rate_rad_s"] == pytest.approx(-left["yaw_rate_rad_s"], rel=1e-9)
+    np.testing.assert_allclose(right["trajectory"]["y_m"], -left["trajectory"]["y_m"], atol=1e-9)
