@@ -50,7 +50,12 @@ fn run_is_the_stepping_loop_bit_for_bit() {
             steps += 1;
         }
         assert_eq!(steps + 1, 400, "{kind:?}: 8 s at 50 Hz");
+        // `result()` is `finish()` without ending the run.
+        let copy = stepper.result().unwrap();
         let stepped = stepper.finish().unwrap();
+        assert_eq!(copy.trajectory, stepped.trajectory, "{kind:?}");
+        assert_eq!(copy.metrics, stepped.metrics, "{kind:?}");
+        assert_eq!(copy.evaluations, stepped.evaluations, "{kind:?}");
         assert_eq!(whole.trajectory, stepped.trajectory, "{kind:?}");
         assert_eq!(whole.final_state, stepped.final_state, "{kind:?}");
         assert_eq!(whole.evaluations, stepped.evaluations, "{kind:?}");

@@ -4,16 +4,19 @@ Python loop against one vector environment of N robots stepped on Rust threads.
     python examples/python/vector_throughput.py [--envs 16] [--steps 300] [--repeats 3]
 
 Each measurement steps every robot through ``--steps`` steps (one 60 s episode at the
-default 0.2 s) with the same random actions; the two are interleaved ``--repeats`` times
-and the best of each is reported.
+default 0.2 s) with the same random actions. The single environments are stepped two
+ways: bare (``DolphinHeadingEnv`` objects in a ``for`` loop) and as gymnasium does it
+(``gym.make`` environments, with their wrappers, in a ``SyncVectorEnv``). The three are
+interleaved ``--repeats`` times and the best of each is reported.
 """
 
 import argparse
 import time
 
+import gymnasium as gym
 import numpy as np
 
-from tursiops.gym import DolphinHeadingEnv, DolphinHeadingVectorEnv
+from tursiops.gym import ENV_ID, DolphinHeadingEnv, DolphinHeadingVectorEnv
 
 
 def singles(n, actions):
@@ -25,6 +28,17 @@ def singles(n, actions):
         for e, ai in zip(envs, a):
             e.step(ai)
     return actions.shape[0] * n / (time.perf_counter() - start)
+
+
+def sync(n, actions):
+    env = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="sync")
+    env.reset(seed=0)
+    start = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    rate = actions.shape[0] * n / (time.perf_counter() - start)
+    env.close()
+    return rate
 
 
 def vector(n, actions, threads):
@@ -45,14 +59,16 @@ def main():
     a = p.parse_args()
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, size=(a.steps, a.envs, 2)).astype(np.float32)
-    s, v = [], []
+    s, y, v = [], [], []
     for _ in range(a.repeats):
         s.append(singles(a.envs, actions))
+        y.append(sync(a.envs, actions))
         v.append(vector(a.envs, actions, a.threads))
-    best_s, best_v = max(s), max(v)
-    print(f"{a.envs} single envs in a Python loop: {best_s:10.0f} steps/s")
-    print(f"one vector env of {a.envs}:            {best_v:10.0f} steps/s")
-    print(f"ratio: {best_v / best_s:.2f}x")
+    best_s, best_y, best_v = max(s), max(y), max(v)
+    print(f"{a.envs} bare single envs in a Python loop:  {best_s:8.0f} steps/s")
+    print(f"{a.envs} gym.make envs in a SyncVectorEnv:   {best_y:8.0f} steps/s")
+    print(f"one tursiops vector env of {a.envs}:          {best_v:8.0f} steps/s")
+    print(f"ratio: {best_v / best_s:.2f}x the bare loop, {best_v / best_y:.2f}x SyncVectorEnv")
 
 
 if __name__ == "__main__":

@@ -23,6 +23,12 @@ fn py_err(e: &embed::Error) -> PyErr {
     }
 }
 
+/// Locks a class's state (poisoned only by a panic in an earlier call).
+fn lock<T>(m: &std::sync::Mutex<T>) -> PyResult<std::sync::MutexGuard<'_, T>> {
+    m.lock()
+        .map_err(|_| PyRuntimeError::new_err("an earlier call panicked"))
+}
+
 /// Parses one case, its message prefixed by `label` when given.
 fn parse(args: Vec<String>, label: Option<&str>) -> PyResult<SimulateCase> {
     SimulateCase::parse(args).map_err(|e| match label {

@@ -48,11 +48,7 @@ pub struct Simulation {
 
 impl Simulation {
     fn with<T>(&self, f: impl FnOnce(&mut Run) -> PyResult<T>) -> PyResult<T> {
-        let mut run = self
-            .run
-            .lock()
-            .map_err(|_| PyRuntimeError::new_err("a previous step panicked"))?;
-        f(&mut run)
+        f(&mut *crate::lock(&self.run)?)
     }
 }
 

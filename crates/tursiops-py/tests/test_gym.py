@@ -157,3 +157,13 @@ def test_make_vec_uses_the_vector_entry_point():
     obs, r, term, trunc, _ = envs.step(envs.action_space.sample())
     assert obs.shape == (4, 8) and r.shape == (4,) and np.isfinite(obs).all()
     envs.close()
+
+
+def test_the_default_time_step_is_close_to_a_fine_one():
+    # The documented accuracy of dt = 5 ms: within 0.01 of a 0.5 ms run in every
+    # observation over an episode of random actions.
+    actions = np.random.default_rng(5).uniform(-1, 1, (300, 2))
+    coarse, _, _ = rollout(DolphinHeadingEnv(), 0, actions, {"target_deg": 100})
+    fine, _, _ = rollout(DolphinHeadingEnv(dt=0.0005), 0, actions, {"target_deg": 100})
+    assert np.abs(coarse - fine).max() < 0.01
+    assert np.abs(coarse - fine).max() > 0  # a different step, a different run

@@ -111,3 +111,10 @@ def test_mirror_symmetry_through_the_bindings():
     right = tursiops.simulate(pattern="IV", head_deg=30, duration=30, direction="right", trajectory=True)
     assert right["yaw_rate_rad_s"] == pytest.approx(-left["yaw_rate_rad_s"], rel=1e-9)
     np.testing.assert_allclose(right["trajectory"]["y_m"], -left["trajectory"]["y_m"], atol=1e-9)
+
+
+def test_the_docstring_examples_hold():
+    import doctest
+
+    failed, tried = doctest.testmod(tursiops)
+    assert tried >= 6 and failed == 0

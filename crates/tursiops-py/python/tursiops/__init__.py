@@ -187,6 +187,7 @@ class Simulation:
     Takes :func:`simulate`'s keyword arguments (``control_rate`` sets the interval, 50 Hz
     by default; ``heading_deg`` is refused: the commands are yours).
 
+    >>> import tursiops
     >>> sim = tursiops.Simulation(pattern="straight", duration=10, control_rate=10)
     >>> sim.command("head_yaw", 0.3)       # rad, clipped to the joint's limits
     >>> while sim.step():

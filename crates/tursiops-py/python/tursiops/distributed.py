@@ -5,10 +5,12 @@ returns, in input order: each case runs in a Ray task through the same Rust code
 local sweep, so the results are the same, bit for bit. Every case is checked on the
 calling machine before anything is sent.
 
->>> import tursiops.distributed
->>> cases = [dict(pattern="IV", freq=f, head_deg=h) for f in (0.5, 1) for h in (10, 30)]
->>> rows = tursiops.distributed.sweep(cases)                     # a local Ray
->>> rows = tursiops.distributed.sweep(cases, address="auto")     # the cluster this node is in
+::
+
+    import tursiops.distributed
+    cases = [dict(pattern="IV", freq=f, head_deg=h) for f in (0.5, 1) for h in (10, 30)]
+    rows = tursiops.distributed.sweep(cases)                  # a local Ray
+    rows = tursiops.distributed.sweep(cases, address="auto")  # the cluster this node is in
 
 The cluster's nodes need the same ``tursiops`` installed (the same wheel), which is what
 makes their results those of the local run. See the README's Python section for Slurm

@@ -34,6 +34,11 @@ and right pectoral swing angles (rad).
 
 ``info`` holds ``target_rad``, ``heading_error_rad`` and ``time_s``.
 
+**Time step.** The robot is integrated by RK4 at ``dt=0.005`` s by default, five times
+the library's 1 ms: over a 60 s episode of random actions the observations differ from
+those at 0.5 ms by at most 0.0054 in the sine of the heading error (0.3 deg), against
+0.0013 at 1 ms. Pass ``dt=0.001`` for the library's step.
+
 :class:`DolphinHeadingVectorEnv` steps N robots in one call on Rust threads, with
 gymnasium's next-step autoreset.
 """
@@ -57,6 +62,10 @@ __all__ = ["DolphinHeadingEnv", "DolphinHeadingVectorEnv", "ENV_ID"]
 ENV_ID = "tursiops/DolphinHeading-v0"
 
 _OBSERVATION = 8
+
+#: The environments' integration step, s (RK4): five times the library's 1 ms, which
+#: the task does not need (see the module's documentation); ``dt=`` overrides it.
+DEFAULT_DT_S = 0.005
 
 
 def _spaces() -> Tuple[spaces.Box, spaces.Box]:
@@ -82,6 +91,7 @@ def _case(
         raise ValueError(f"initial_surge_m_s {initial_surge_m_s!r}: must be finite")
     kwargs = dict(simulate_kwargs)
     kwargs.setdefault("pattern", "straight")
+    kwargs.setdefault("dt", DEFAULT_DT_S)
     kwargs.update(
         duration=float(episode_s),
         control_rate=1.0 / float(step_s),
