@@ -5,8 +5,9 @@
 
 use std::sync::Mutex;
 
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use rayon::prelude::*;
 use tursiops::control::{JointCommand, angle_difference};
 use tursiops::robot::JointId;
 
@@ -113,8 +114,7 @@ impl Task {
 #[pyclass(module = "tursiops._native", frozen)]
 pub struct HeadingTasks {
     tasks: Mutex<Vec<Task>>,
-    /// Threads a step runs on (the calling one among them).
-    threads: usize,
+    pool: rayon::ThreadPool,
 }
 
 impl HeadingTasks {
@@ -151,9 +151,13 @@ impl HeadingTasks {
                 Task::new(sim, fin_max_rad)
             })
             .collect::<PyResult<Vec<_>>>()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.clamp(1, n))
+            .build()
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         Ok(HeadingTasks {
             tasks: Mutex::new(tasks),
-            threads: threads.clamp(1, n),
+            pool,
         })
     }
 
@@ -234,39 +238,24 @@ impl HeadingTasks {
                         tasks.len()
                     )));
                 }
-                let mut outcomes: Vec<Result<(f64, bool), tursiops::Error>> =
-                    Vec::with_capacity(tasks.len());
-                outcomes.resize_with(tasks.len(), || Ok((0.0, false)));
-                // Contiguous shares of the robots, one per thread; the calling thread
-                // takes the first. Scoped threads, started per step, leave no pool
-                // spinning beside the Python interpreter between steps.
-                let share = tasks.len().div_ceil(self.threads);
-                let work = |tasks: &mut [Task], actions: &[f64], hold: &[bool], out: &mut [_]| {
-                    for (((t, a), h), o) in tasks
-                        .iter_mut()
-                        .zip(actions.chunks(ACTION))
-                        .zip(hold)
-                        .zip(out.iter_mut())
-                    {
-                        if !*h {
-                            *o = t.step(a);
-                        }
-                    }
+                let one = |(t, (a, h)): (&mut Task, (&[f64], &bool))| {
+                    if *h { Ok((0.0, false)) } else { t.step(a) }
                 };
-                std::thread::scope(|s| {
-                    let mut parts = tasks
-                        .chunks_mut(share)
-                        .zip(actions.chunks(share * ACTION))
-                        .zip(hold.chunks(share))
-                        .zip(outcomes.chunks_mut(share));
-                    let first = parts.next();
-                    for (((t, a), h), o) in parts {
-                        s.spawn(move || work(t, a, h, o));
-                    }
-                    if let Some((((t, a), h), o)) = first {
-                        work(t, a, h, o);
-                    }
-                });
+                let outcomes: Vec<Result<(f64, bool), tursiops::Error>> = if tasks.len() == 1 {
+                    tasks
+                        .iter_mut()
+                        .zip(actions.chunks(ACTION).zip(&hold))
+                        .map(one)
+                        .collect()
+                } else {
+                    self.pool.install(|| {
+                        tasks
+                            .par_iter_mut()
+                            .zip(actions.par_chunks(ACTION).zip(hold.par_iter()))
+                            .map(one)
+                            .collect()
+                    })
+                };
                 let mut rewards = Vec::with_capacity(tasks.len());
                 let mut ended = Vec::with_capacity(tasks.len());
                 for o in outcomes {

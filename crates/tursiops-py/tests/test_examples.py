@@ -21,5 +21,5 @@ def test_quickstart():
 
 
 def test_vector_throughput_runs():
-    out = run(EXAMPLES / "vector_throughput.py", "--envs", "4", "--steps", "5", "--repeats", "1")
+    out = run(EXAMPLES / "vector_throughput.py", "--envs", "4", "--rounds", "2", "--block", "3")
     assert "ratio:" in out
