@@ -329,6 +329,17 @@ impl Case {
         Ok(self.simulation()?.stability()?)
     }
 
+    /// The case's simulation at `--control-rate` (checked), recording `record`: what the
+    /// closed-loop commands and a stepped run start from.
+    pub fn controlled_simulation(
+        &self,
+        control_rate_hz: f64,
+        record: tursiops::Record,
+    ) -> anyhow::Result<Simulation> {
+        let rate = positive("--control-rate", control_rate_hz)?;
+        Ok(self.simulation()?.control_rate_hz(rate).record(record))
+    }
+
     pub fn simulation(&self) -> anyhow::Result<Simulation> {
         let sim = Simulation::new(self.robot.clone(), self.build_model()?)
             .gait(self.params)

@@ -123,9 +123,8 @@ pub fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
     Ok((lists.freq_hz[0], lists.head_deg[0]))
 }
 
-/// What `simulate` computed: the case, the run and the record its `--json` prints.
+/// What `simulate` computed: the run and the record its `--json` prints.
 pub struct Simulated {
-    pub case: Case,
     pub result: SimulationResult,
     pub record: SimRecord,
 }
@@ -151,14 +150,13 @@ pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
 }
 
 /// Runs a case of [`simulate_case`], recording the `--record` columns.
-pub fn run_simulate(a: &SimulateArgs, case: Case) -> anyhow::Result<Simulated> {
+pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<Simulated> {
     if let Some(heading) = a.heading_deg {
         return crate::control::run_heading(a, case, heading);
     }
     let result = case.simulation()?.record(a.output.record.0).run()?;
     Ok(Simulated {
         record: SimRecord::Open(case.record(&result)),
-        case,
         result,
     })
 }
@@ -170,10 +168,10 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;
     }
-    let s = run_simulate(&a, case.clone())?;
+    let s = run_simulate(&a, &case)?;
     if let Some(out) = &a.output.out {
         write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &s.case, &s.result.trajectory, s.result.period_s, "")
+            write_trajectory_csv(w, &case, &s.result.trajectory, s.result.period_s, "")
         })?;
     }
     if a.json {

@@ -47,15 +47,12 @@ fn controlled<'c>(
     control_rate_hz: f64,
 ) -> anyhow::Result<(Simulation, Vec<&'c Path>)> {
     record_needs_out(output)?;
-    let rate = positive("--control-rate", control_rate_hz)?;
+    positive("--control-rate", control_rate_hz)?;
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
     if let Some(out) = &output.out {
         check_output("--out", out, &inputs)?;
     }
-    let sim = case
-        .simulation()?
-        .control_rate_hz(rate)
-        .record(output.record.0);
+    let sim = case.controlled_simulation(control_rate_hz, output.record.0)?;
     Ok((sim, inputs))
 }
 
@@ -71,12 +68,8 @@ pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow:
 
 /// `simulate --heading-deg H`: the heading controller over the case's gait (checked by
 /// [`check_heading`]).
-pub fn run_heading(a: &SimulateArgs, case: Case, heading_deg: f64) -> anyhow::Result<Simulated> {
-    let rate = positive("--control-rate", a.control_rate_hz)?;
-    let sim = case
-        .simulation()?
-        .control_rate_hz(rate)
-        .record(a.output.record.0);
+pub fn run_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow::Result<Simulated> {
+    let sim = case.controlled_simulation(a.control_rate_hz, a.output.record.0)?;
     let target = heading_deg.to_radians();
     let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
         .context("--heading-deg")?;
@@ -93,7 +86,6 @@ pub fn run_heading(a: &SimulateArgs, case: Case, heading_deg: f64) -> anyhow::Re
         control_rate_hz: a.control_rate_hz,
     };
     Ok(Simulated {
-        case,
         result,
         record: SimRecord::Heading(record),
     })

@@ -102,9 +102,8 @@ pub fn options() -> Vec<OptionInfo> {
 }
 
 /// A parsed and checked case of `tursiops simulate`.
-#[derive(Clone)]
 pub struct SimulateCase {
-    args: std::sync::Arc<SimulateArgs>,
+    args: SimulateArgs,
     case: Case,
 }
 
@@ -143,10 +142,7 @@ impl SimulateCase {
             });
         }
         let case = simulate_case(&args).map_err(|e| Error::input(&e))?;
-        Ok(SimulateCase {
-            args: std::sync::Arc::new(args),
-            case,
-        })
+        Ok(SimulateCase { args, case })
     }
 
     /// Runs the case as `tursiops simulate --json` does.
@@ -154,7 +150,7 @@ impl SimulateCase {
     /// # Errors
     /// [`ErrorKind::Run`] when the simulation fails.
     pub fn run(&self) -> Result<Run, Error> {
-        let s = run_simulate(&self.args, self.case.clone()).map_err(|e| Error::run(&e))?;
+        let s = run_simulate(&self.args, &self.case).map_err(|e| Error::run(&e))?;
         let json = serde_json::to_string(&s.record).map_err(|e| Error::run(&e.into()))?;
         Ok(Run {
             json,
@@ -177,10 +173,9 @@ impl SimulateCase {
                     .into(),
             });
         }
-        let rate = crate::case::positive("--control-rate", self.args.control_rate_hz)
-            .map_err(|e| Error::input(&e))?;
-        let sim = self.case.simulation().map_err(|e| Error::input(&e))?;
-        Ok(sim.control_rate_hz(rate).record(self.args.output.record.0))
+        self.case
+            .controlled_simulation(self.args.control_rate_hz, self.args.output.record.0)
+            .map_err(|e| Error::input(&e))
     }
 
     /// The JSON row `tursiops sweep --json` writes for this case when its run failed

@@ -21,7 +21,7 @@ def _cli_path():
     return None
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture
 def cli():
     """Runs `tursiops ARGS`; returns (exit code, stdout, stderr)."""
     path = _cli_path()
@@ -35,7 +35,7 @@ def cli():
     return run
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture
 def cli_json(cli):
     """Runs `tursiops ARGS` and parses its JSON output."""
 
@@ -47,7 +47,7 @@ def cli_json(cli):
     return run
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture
 def cli_error(cli):
     """The one-line message `tursiops ARGS` fails with (after `tursiops: error: `)."""
 
@@ -62,7 +62,7 @@ def cli_error(cli):
     return run
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture
 def cli_sweep(cli_json, tmp_path_factory):
     """`tursiops sweep --cases FILE --json FLAGS` over (frequency Hz, head deg) pairs, its
     rows without the `case` index and `settings` the CLI adds."""

@@ -54,7 +54,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from . import _argv, _native
+from . import _argv, _native, _threads
 
 __all__ = ["DolphinHeadingEnv", "DolphinHeadingVectorEnv", "ENV_ID"]
 
@@ -186,8 +186,6 @@ class DolphinHeadingVectorEnv(VectorEnv):
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs {num_envs!r}: must be a whole number of at least 1")
-        from . import _threads
-
         self.num_envs = num_envs
         self.single_observation_space, self.single_action_space = _spaces()
         self.observation_space = batch_space(self.single_observation_space, num_envs)
