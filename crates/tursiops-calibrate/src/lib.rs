@@ -56,4 +56,4 @@ pub use parameter::{Component, Location, Parameter, Unit, findings};
 pub use provenance::calibrated_model;
 pub use reference::{PAPER_REFERENCE, Point, Reference, Series};
 pub use setup::{Method, Setup};
-pub use validate::{SeriesCheck, validate};
+pub use validate::{PointCheck, SeriesCheck, check_points, validate};

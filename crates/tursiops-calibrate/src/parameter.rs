@@ -63,6 +63,15 @@ pub enum Parameter {
     MunkReliefFraction,
     /// The fluke wake's virtual mass as a multiple of slender-body theory's.
     VirtualMassScale,
+    /// The hull's viscous body lift per radian on d^2.
+    BodyLiftCoefficient,
+    /// The body lift's centre of pressure, a fraction of the length from the nose.
+    BodyLiftCentre,
+    /// The tail stock's lift as a multiple of Jones's slender-wing theory.
+    TailStockLiftFactor,
+    /// The head offset's potential force as a multiple of slender-body theory's (the
+    /// hull component's `head_potential_factor`).
+    HeadOffsetFactor,
 }
 
 /// The unit a parameter is written in, in the model file and on the command line.
@@ -102,6 +111,8 @@ pub enum Component {
     MunkRelief,
     /// `lighthill`: Lighthill's elongated-body wake.
     Lighthill,
+    /// `hull`: the hull's manoeuvring forces.
+    Hull,
 }
 
 impl Component {
@@ -113,6 +124,7 @@ impl Component {
             Component::Resistive => "resistive",
             Component::MunkRelief => "munk-relief",
             Component::Lighthill => "lighthill",
+            Component::Hull => "hull",
         }
     }
 }
@@ -165,7 +177,7 @@ struct Info {
 
 impl Parameter {
     /// Every parameter, in the order `calibrate --help` lists them.
-    pub const ALL: [Parameter; 21] = [
+    pub const ALL: [Parameter; 25] = [
         Parameter::CaudalFrequency,
         Parameter::CaudalAmplitude,
         Parameter::FlapAmplitude,
@@ -187,6 +199,10 @@ impl Parameter {
         Parameter::HeadPotentialFactor,
         Parameter::MunkReliefFraction,
         Parameter::VirtualMassScale,
+        Parameter::BodyLiftCoefficient,
+        Parameter::BodyLiftCentre,
+        Parameter::TailStockLiftFactor,
+        Parameter::HeadOffsetFactor,
     ];
 
     fn info(self) -> Info {
@@ -442,6 +458,58 @@ impl Parameter {
                 upper: 5.0,
                 physical_range: [0.54, 1.0],
                 source: "from the fluke's two-dimensional section, 2 c / s, to slender-body theory, 1 (docs/MODEL.md)",
+            },
+            Parameter::BodyLiftCoefficient => Info {
+                name: "body_lift_coefficient",
+                unit: Unit::Dimensionless,
+                location: Location::Component {
+                    component: Component::Hull,
+                    key: "body_lift_coefficient",
+                    index: None,
+                },
+                lower: 0.0,
+                upper: 3.0,
+                physical_range: [0.5, 1.2],
+                source: "bodies of revolution of fineness 4-10: 0.5-1.2 per radian on d^2 (Hoerner, Fluid-Dynamic Lift, 1985, ch. 19; Prestero 2001 takes 1.2 for REMUS)",
+            },
+            Parameter::BodyLiftCentre => Info {
+                name: "body_lift_centre",
+                unit: Unit::Dimensionless,
+                location: Location::Component {
+                    component: Component::Hull,
+                    key: "body_lift_centre",
+                    index: None,
+                },
+                lower: 0.3,
+                upper: 1.0,
+                physical_range: [0.6, 0.8],
+                source: "the body lift's centre of pressure 0.6-0.8 L aft of the nose (Hoerner 1985, ch. 19; Prestero 2001, 0.65 L)",
+            },
+            Parameter::TailStockLiftFactor => Info {
+                name: "tail_stock_lift_factor",
+                unit: Unit::Dimensionless,
+                location: Location::Component {
+                    component: Component::Hull,
+                    key: "tail_stock_lift_factor",
+                    index: None,
+                },
+                lower: 0.0,
+                upper: 4.0,
+                physical_range: [0.5, 2.0],
+                source: "Jones's slender-wing lift on the stock's height at the fluke root (NACA Report 835, 1946) is 1; the height itself is assumed within 0.25-0.45 of the body's (a dolphin's peduncle), a factor of 0.5-2 on h^2 either way",
+            },
+            Parameter::HeadOffsetFactor => Info {
+                name: "head_offset_factor",
+                unit: Unit::Dimensionless,
+                location: Location::Component {
+                    component: Component::Hull,
+                    key: "head_potential_factor",
+                    index: None,
+                },
+                lower: 0.0,
+                upper: 3.0,
+                physical_range: [0.5, 1.5],
+                source: "the fraction of slender-body theory's potential normal force an inclined forebody keeps, (k2 - k1) 0.5-1 (Allen and Perkins, NACA Report 1048, 1951), up to 1.5 for the head's base section taller than the round section assumed",
             },
         }
     }

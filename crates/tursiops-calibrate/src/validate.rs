@@ -121,3 +121,54 @@ fn check(s: &Series, cases: Vec<(f64, TurningMetrics)>) -> SeriesCheck {
         cases,
     }
 }
+
+/// A measured point against the model's turn at the same settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointCheck {
+    /// The measured point.
+    pub point: crate::reference::Point,
+    /// The model's turn at its settings.
+    pub simulated: TurningMetrics,
+    /// Relative error of the yaw rate (signed, left positive), if the point has one.
+    pub yaw_rate_relative_error: Option<f64>,
+    /// Relative error of the radius, if the point has one.
+    pub radius_relative_error: Option<f64>,
+}
+
+impl PointCheck {
+    /// The point's relative errors, yaw rate first.
+    #[must_use]
+    pub fn relative_errors(&self) -> Vec<f64> {
+        [self.yaw_rate_relative_error, self.radius_relative_error]
+            .into_iter()
+            .flatten()
+            .collect()
+    }
+}
+
+/// Simulates every measured point of `reference` (in parallel) and compares: the
+/// relative errors are `(simulated - measured) / |measured|`, the yaw rate signed.
+pub fn check_points(setup: &Setup, reference: &Reference) -> Result<Vec<PointCheck>, Error> {
+    let sims: Vec<TurningMetrics> = reference
+        .point
+        .par_iter()
+        .map(|p| {
+            setup.metrics(
+                pattern_of(&p.pattern)?,
+                p.pectoral_frequency_hz,
+                p.head_offset_deg,
+            )
+        })
+        .collect::<Result<_, Error>>()?;
+    Ok(reference
+        .point
+        .iter()
+        .zip(sims)
+        .map(|(p, m)| PointCheck {
+            yaw_rate_relative_error: p.yaw_rate_rad_s.map(|y| (m.yaw_rate_rad_s - y) / y.abs()),
+            radius_relative_error: p.radius_m.map(|r| (m.radius_m - r) / r.abs()),
+            point: p.clone(),
+            simulated: m,
+        })
+        .collect())
+}

@@ -246,3 +246,30 @@ fn the_default_models_turns_are_continuous_in_posture_and_head_offset() {
         );
     }
 }
+
+/// `check_points` scores measured points: each relative error is `(simulated - measured)
+/// / |measured|` of the model's own turn at the point's settings, a missing number gives
+/// no error, and the turn is the one `Setup::metrics` gives.
+#[test]
+fn measured_points_are_scored_against_the_models_turn() {
+    let s = setup();
+    let data = Reference::from_toml(
+        "[[point]]\npattern = \"III\"\nhead_offset_deg = 20.0\nyaw_rate_rad_s = 0.3260\nradius_m = 0.8436\n\
+         [[point]]\npattern = \"I\"\npectoral_frequency_hz = 0.5\nyaw_rate_rad_s = 0.1974\n",
+        std::path::Path::new("tank.toml"),
+    )
+    .unwrap();
+    let checks = tursiops_calibrate::check_points(&s, &data).unwrap();
+    assert_eq!(checks.len(), 2);
+    let iii = s
+        .metrics(tursiops::gait::Pattern::HeadOffset, 1.0, 20.0)
+        .unwrap();
+    assert_eq!(checks[0].simulated, iii);
+    let e = checks[0].yaw_rate_relative_error.unwrap();
+    assert!((e - (iii.yaw_rate_rad_s - 0.3260) / 0.3260).abs() < 1e-15);
+    let e = checks[0].radius_relative_error.unwrap();
+    assert!((e - (iii.radius_m - 0.8436) / 0.8436).abs() < 1e-15);
+    assert!(checks[1].radius_relative_error.is_none());
+    assert_eq!(checks[1].relative_errors().len(), 1);
+    assert!(iii.yaw_rate_rad_s > 0.0, "a left head turns left");
+}

@@ -114,6 +114,10 @@ pub struct ValidateArgs {
     /// Reference file (`[[series]]`, see reference/paper-turning.toml); default: the paper's.
     #[arg(long, value_name = "FILE")]
     pub reference: Option<PathBuf>,
+    /// Measured points (`[[point]]`, see reference/tank-experiments.toml), scored beside
+    /// the reported series.
+    #[arg(long, value_name = "FILE")]
+    pub data: Option<PathBuf>,
     #[command(flatten)]
     pub setup: SetupArgs,
     /// Exit with status 1 when any relative error exceeds X.

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use serde_json::json;
-use tursiops_calibrate::{Reference, Setup, validate as check};
+use tursiops_calibrate::{Reference, Setup, check_points, validate as check};
 
 use crate::args::ValidateArgs;
 use crate::output::finite;
@@ -32,6 +32,19 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     {
         bail!("--max-rel-error {x}: must be a finite positive number");
     }
+    let data = match &a.data {
+        Some(p) => {
+            let d = Reference::load(p)?;
+            if d.point.is_empty() {
+                bail!(
+                    "{}: no [[point]] to score (--data takes measured points)",
+                    p.display()
+                );
+            }
+            Some(d)
+        }
+        None => None,
+    };
     let (robot, spec) = a.setup.load()?;
     let setup = Setup::new(robot, &spec);
     let checks = check(&setup, &reference)?;
@@ -46,6 +59,19 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let rms = (sum2 / n.max(1) as f64).sqrt();
+    let points = match &data {
+        Some(d) => check_points(&setup, d)?,
+        None => Vec::new(),
+    };
+    let (mut point_worst, mut point_sum2, mut point_n): (f64, f64, usize) = (0.0, 0.0, 0);
+    for p in &points {
+        for e in p.relative_errors() {
+            point_worst = point_worst.max(e.abs());
+            point_sum2 += e * e;
+            point_n += 1;
+        }
+    }
+    let point_rms = (point_sum2 / point_n.max(1) as f64).sqrt();
     // Straight swimming kicked into a slow turn: does the model hold a turn on its own?
     const KICK_RAD_S: f64 = 0.05;
     let kicked = setup.straight_line_kick(KICK_RAD_S)?;
@@ -81,7 +107,13 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         outln!(
             "{}",
             serde_json::to_string_pretty(
-                &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst, "pattern_i_faster_and_tighter_than_ii": i_beats_ii,
+                &json!({"model": spec.name, "series": series, "rms_relative_error": rms, "worst_relative_error": worst,
+                "points": points.iter().map(|p| json!({"pattern": p.point.pattern, "pectoral_frequency_hz": p.point.pectoral_frequency_hz, "head_offset_deg": p.point.head_offset_deg,
+                    "yaw_rate_rad_s": {"measured": p.point.yaw_rate_rad_s, "simulated": p.simulated.yaw_rate_rad_s, "relative_error": p.yaw_rate_relative_error},
+                    "radius_m": {"measured": p.point.radius_m, "simulated": finite(p.simulated.radius_m), "relative_error": p.radius_relative_error.map(finite)},
+                    "speed_m_s": p.simulated.speed_m_s, "settled": p.simulated.settled})).collect::<Vec<_>>(),
+                "points_rms_relative_error": if points.is_empty() { None } else { Some(point_rms) },
+                "points_worst_relative_error": if points.is_empty() { None } else { Some(point_worst) }, "pattern_i_faster_and_tighter_than_ii": i_beats_ii,
                 "straight_kick": {"kick_rad_s": KICK_RAD_S, "yaw_rate_rad_s": kicked.yaw_rate_rad_s, "settled": kicked.settled, "sustains_a_turn": self_turn},
                 "continuity": continuity.iter().map(|c| json!({"name": c.name, "setting": c.setting, "values": c.values, "yaw_rate_rad_s": c.yaw_rates, "worst_relative_step": c.worst_relative_step, "holds": c.holds})).collect::<Vec<_>>(),
                 "pattern_iv": {
@@ -150,6 +182,43 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             rms,
             worst
         );
+        if let (Some(d), false) = (&a.data, points.is_empty()) {
+            outln!("measured points ({}):", d.display());
+            outln!(
+                "{:<8} {:<18} {:>10} {:>10} {:>8}   {:>8} {:>9} {:>8}",
+                "pattern",
+                "setting",
+                "yaw meas",
+                "yaw sim",
+                "rel_err",
+                "R meas",
+                "R sim",
+                "rel_err"
+            );
+            let num = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+            let err = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:+.3}"));
+            for p in &points {
+                let setting = if p.point.pattern.eq_ignore_ascii_case("III") {
+                    format!("head {} deg", p.point.head_offset_deg)
+                } else {
+                    format!("{} Hz", p.point.pectoral_frequency_hz)
+                };
+                outln!(
+                    "{:<8} {:<18} {:>10} {:>10.4} {:>8}   {:>8} {:>9.4} {:>8}",
+                    p.point.pattern,
+                    setting,
+                    num(p.point.yaw_rate_rad_s, 4),
+                    p.simulated.yaw_rate_rad_s,
+                    err(p.yaw_rate_relative_error),
+                    num(p.point.radius_m, 4),
+                    p.simulated.radius_m,
+                    err(p.radius_relative_error)
+                );
+            }
+            outln!(
+                "RMS relative error {point_rms:.3}, worst {point_worst:.3} over {point_n} measured numbers"
+            );
+        }
         if let Some(b) = i_beats_ii {
             outln!(
                 "Pattern I faster and tighter than Pattern II at every frequency: {}",
@@ -200,6 +269,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             yn(iv.frequency_moves_yaw_rate_more)
         );
     }
+    let worst = worst.max(point_worst);
     if let Some(x) = a.max_rel_error
         && worst > x
     {

@@ -107,6 +107,9 @@ impl PatternGait {
         check_finite("pectoral_phase_rad", p.pectoral_phase_rad)?;
         check_finite("swing_bias_rad", p.swing_bias_rad)?;
         check_finite("pectoral_posture_rad", p.pectoral_posture_rad)?;
+        if let Some(v) = p.outer_posture_rad {
+            check_finite("outer_posture_rad", v)?;
+        }
         check_finite("caudal_bias_rad", p.caudal_bias_rad)?;
         check_finite("head_offset_rad", p.head_offset_rad)?;
         if p.pattern.uses_fins() {
@@ -166,7 +169,11 @@ impl PatternGait {
                     need(*id, &names.flap[side(k)])?;
                 }
                 for (k, id) in swing.iter().enumerate() {
-                    let b = p.pectoral_posture_rad + if k == 0 { p.swing_bias_rad } else { 0.0 };
+                    let b = if k == 0 {
+                        p.pectoral_posture_rad + p.swing_bias_rad
+                    } else {
+                        p.outer_posture_rad.unwrap_or(p.pectoral_posture_rad)
+                    };
                     if b != 0.0 {
                         need(*id, &names.swing[side(k)])?;
                     }

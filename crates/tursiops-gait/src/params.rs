@@ -48,6 +48,12 @@ pub struct GaitParams {
     /// points forward (fin upright, broadside to the flow). Pattern III holds the fins
     /// level whatever this is (the paper says so).
     pub pectoral_posture_rad: f64,
+    /// Posture of the outer pectoral fin in the fin patterns, rad, where it differs from
+    /// the inner fin's (`None`, the default: both hold `pectoral_posture_rad`). With the
+    /// outer fin still (`outer_amplitude_ratio` 0) this is the passive fin's posture:
+    /// upright (pi/2, eq. 22) it brakes the outer side, level (0, as Pattern III holds
+    /// both fins) it is feathered.
+    pub outer_posture_rad: Option<f64>,
     /// Head yaw offset, rad, positive to the left (Patterns III, IV). Default 0.
     pub head_offset_rad: f64,
     /// Duration of the smooth ramp-in of every amplitude and offset, s. Default 2.
@@ -76,6 +82,7 @@ impl GaitParams {
         caudal_bias_rad: 0.0,
         swing_bias_rad: 0.0,
         pectoral_posture_rad: FRAC_PI_2,
+        outer_posture_rad: None,
         head_offset_rad: 0.0,
         ramp_s: 2.0,
     };

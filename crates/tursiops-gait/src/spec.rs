@@ -36,6 +36,7 @@ struct GaitFile {
     pectoral_phase_deg: Option<f64>,
     swing_bias_deg: Option<f64>,
     pectoral_posture_deg: Option<f64>,
+    outer_posture_deg: Option<f64>,
     head_offset_deg: Option<f64>,
     ramp_s: Option<f64>,
     joints: Option<JointsFile>,
@@ -127,6 +128,9 @@ impl GaitSpec {
         set!(pectoral_phase_rad, pectoral_phase_deg, deg);
         set!(swing_bias_rad, swing_bias_deg, deg);
         set!(pectoral_posture_rad, pectoral_posture_deg, deg);
+        if let Some(v) = file.outer_posture_deg {
+            p.outer_posture_rad = Some(deg(v));
+        }
         set!(head_offset_rad, head_offset_deg, deg);
         set!(ramp_s, ramp_s);
         let mut joints = JointNames::default();
@@ -163,6 +167,10 @@ impl GaitSpec {
             "pectoral_phase_deg" => params.pectoral_phase_rad.to_degrees(),
             "swing_bias_deg" => params.swing_bias_rad.to_degrees(),
             "pectoral_posture_deg" => params.pectoral_posture_rad.to_degrees(),
+            "outer_posture_deg" => params
+                .outer_posture_rad
+                .unwrap_or(params.pectoral_posture_rad)
+                .to_degrees(),
             "head_offset_deg" => params.head_offset_rad.to_degrees(),
             "ramp_s" => params.ramp_s,
             _ => return None,

@@ -259,3 +259,44 @@ fn upright_posture_turns_the_fin_normals_forward_in_the_fin_patterns_only() {
     let a = GaitParams::default().swing_amplitude_rad;
     assert!((l - (posture + a)).abs() < 1e-9, "{l}");
 }
+
+/// The outer fin's own posture: with `outer_posture_rad` set, the passive outer fin of
+/// Patterns I and II holds it (after the ramp) while the inner fin keeps
+/// `pectoral_posture_rad`; unset, both hold the same posture; mirrored for a right turn.
+#[test]
+fn the_passive_outer_fin_holds_its_own_posture() {
+    let r = Robot::dolphin().unwrap();
+    let id = |s: &str| r.joint_id(s).unwrap().0;
+    for pattern in [Pattern::Flapping, Pattern::Swinging] {
+        for (direction, inner, outer) in [
+            (
+                Direction::Left,
+                "pectoral_left_swing",
+                "pectoral_right_swing",
+            ),
+            (
+                Direction::Right,
+                "pectoral_right_swing",
+                "pectoral_left_swing",
+            ),
+        ] {
+            let base = GaitParams {
+                pattern,
+                direction,
+                outer_amplitude_ratio: 0.0,
+                ..GaitParams::default()
+            };
+            let level = GaitParams {
+                outer_posture_rad: Some(0.0),
+                ..base
+            };
+            let t = 10.25; // past the 2 s ramp, mid-stroke
+            let a = sample(&PatternGait::new(&r, base).unwrap(), &r, t);
+            let b = sample(&PatternGait::new(&r, level).unwrap(), &r, t);
+            assert_eq!(a[id(outer)].angle_rad, base.pectoral_posture_rad);
+            assert_eq!(b[id(outer)].angle_rad, 0.0, "{pattern:?} {direction:?}");
+            assert_eq!(b[id(outer)].rate_rad_s, 0.0);
+            assert_eq!(a[id(inner)], b[id(inner)], "the inner fin is unchanged");
+        }
+    }
+}

@@ -21,6 +21,7 @@
 //! ```
 
 mod error;
+mod hull;
 mod hydrostatics;
 mod lighthill;
 mod model;
@@ -32,6 +33,7 @@ mod unsteady_foil;
 pub mod validity;
 
 pub use error::HydroError;
+pub use hull::HullForces;
 pub use hydrostatics::Hydrostatics;
 pub use lighthill::{
     Lighthill, VirtualMass, plate_added_mass_coefficient, plate_added_mass_kg, trailing_edge_force,

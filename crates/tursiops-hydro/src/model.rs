@@ -311,6 +311,8 @@ pub enum Part {
     Resistive(crate::Resistive),
     /// Weight and buoyancy.
     Hydrostatics(crate::Hydrostatics),
+    /// The hull's manoeuvring forces.
+    Hull(crate::HullForces),
     /// Any other model.
     Other(Box<dyn ForceModel>),
 }
@@ -323,6 +325,7 @@ impl Part {
             Part::QuasiSteady(m) => m,
             Part::Resistive(m) => m,
             Part::Hydrostatics(m) => m,
+            Part::Hull(m) => m,
             Part::Other(m) => m.as_ref(),
         }
     }
@@ -333,6 +336,7 @@ impl Part {
             Part::QuasiSteady(m) => m.wrench(input),
             Part::Resistive(m) => m.wrench(input),
             Part::Hydrostatics(m) => m.wrench(input),
+            Part::Hull(m) => m.wrench(input),
             Part::Other(m) => m.wrench(input),
         }
     }

@@ -156,6 +156,9 @@ pub struct QuasiSteady {
     /// a rectangular plate accelerating normal to itself, `C_A rho pi a^2 b / 4`
     /// ([`crate::plate_added_mass_coefficient`], DNV-RP-C205 Table A-2). Off by default.
     pub fin_added_mass: bool,
+    /// The head's and body's drag of eqs. 27-32 (true, the paper); false when a hull
+    /// component owns the hull's forces.
+    pub head_and_body_drag: bool,
     /// The constants of the robot it was prepared for ([`QuasiSteady::prepare`]); an
     /// evaluation uses them for that robot ([`Robot::id`]) and computes them element by
     /// element for any other. Opaque: leave it at its default and call `prepare`.
@@ -258,6 +261,7 @@ impl Default for QuasiSteady {
             leading_edge_suction: 1.0,
             rotational_circulation: false,
             fin_added_mass: false,
+            head_and_body_drag: true,
             prepared: PreparedConstants::default(),
         }
     }
@@ -641,7 +645,9 @@ impl QuasiSteady {
             }
         }
         // Head drag and its moment, eqs. 27-30.
-        if let (Some(head), Some(k)) = (robot.head(), input.kinematics.head.as_ref()) {
+        if !self.head_and_body_drag {
+            // The hull component owns them; eq. 33's moment damping stays.
+        } else if let (Some(head), Some(k)) = (robot.head(), input.kinematics.head.as_ref()) {
             let v = match self.head_velocity {
                 HeadVelocity::Local => body.point_velocity(&k.position_m, &k.velocity_m_s),
                 HeadVelocity::Body => body.linear_velocity_m_s,
@@ -651,16 +657,18 @@ impl QuasiSteady {
             sink("head_drag", Wrench::at_point(f, k.position_m));
         }
         // Body drag at the centre of mass, eqs. 31-32, with the wetted area S.
-        let v = body.linear_velocity_m_s;
-        let b = robot.body();
-        let body_table = prepared.and_then(|p| p.body.as_ref());
-        sink(
-            "body_drag",
-            Wrench {
-                force: self.bluff_drag(body_table, b.wetted_area_m2, b.length_m, v, rho, nu),
-                torque: Vec3::zeros(),
-            },
-        );
+        if self.head_and_body_drag {
+            let v = body.linear_velocity_m_s;
+            let b = robot.body();
+            let body_table = prepared.and_then(|p| p.body.as_ref());
+            sink(
+                "body_drag",
+                Wrench {
+                    force: self.bluff_drag(body_table, b.wetted_area_m2, b.length_m, v, rho, nu),
+                    torque: Vec3::zeros(),
+                },
+            );
+        }
         // Moment damping, eq. 33: M = -K_D omega^2 sgn(omega), per axis.
         let w = body.angular_velocity_rad_s;
         let kd = self.moment_damping_n_m_s2;

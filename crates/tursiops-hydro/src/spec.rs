@@ -19,6 +19,7 @@ use serde::Deserialize;
 use tursiops_robot::Vec3;
 
 use crate::error::HydroError;
+use crate::hull::HullForces;
 use crate::hydrostatics::Hydrostatics;
 use crate::lighthill::{Lighthill, VirtualMass};
 use crate::model::{Composite, Part};
@@ -71,6 +72,35 @@ pub enum ComponentSpec {
     /// Unsteady thin-aerofoil theory (Theodorsen, Garrick) on the caudal and/or pectoral
     /// fins.
     UnsteadyFoil(UnsteadyFoilSpec),
+    /// The hull's manoeuvring forces (surge drag along the axis, cross-flow drag by strips,
+    /// viscous body lift, the head offset's potential force, the tail stock's lift).
+    Hull(HullSpec),
+}
+
+/// Keys of a `type = "hull"` component (see `docs/MODEL.md`, "The hull").
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullSpec {
+    /// Cross-flow drag coefficient of the body strips (Hoerner's cylinder 1.2 times
+    /// Allen and Perkins's finite-length factor).
+    pub cross_flow_coefficient: f64,
+    /// Cross-flow drag coefficient of the head (default: the body's).
+    #[serde(default)]
+    pub head_cross_flow_coefficient: Option<f64>,
+    /// Viscous body lift per radian on d^2 (Hoerner; Prestero 2001).
+    pub body_lift_coefficient: f64,
+    /// The body lift's centre of pressure, a fraction of the length aft of the nose.
+    pub body_lift_centre: f64,
+    /// Multiple of the head offset's slender-body potential force (1: the theory).
+    pub head_potential_factor: f64,
+    /// Multiple of the tail stock's slender-wing lift (1: Jones's theory).
+    pub tail_stock_lift_factor: f64,
+    /// Multiple of eq. 32's drag law along the body axis (default 1).
+    #[serde(default = "one")]
+    pub surge_drag_scale: f64,
+    /// Number of body strips (default 20).
+    #[serde(default = "twenty")]
+    pub strips: usize,
 }
 
 /// Keys of a `type = "unsteady-foil"` component.
@@ -199,6 +229,10 @@ pub struct QuasiSteadySpec {
     /// of a rectangular plate (DNV-RP-C205), from the fins' accelerations.
     #[serde(default)]
     pub fin_added_mass: bool,
+    /// The head's and body's drag of eqs. 27-32, turned along their velocities (default
+    /// true, the paper); false when a `hull` component owns the hull's forces.
+    #[serde(default = "yes")]
+    pub head_and_body_drag: bool,
 }
 
 fn broadside() -> f64 {
@@ -477,6 +511,57 @@ impl ModelSpec {
                         wake: u.wake.into(),
                     })));
                 }
+                ComponentSpec::Hull(h) => {
+                    for (key, v) in [
+                        ("cross_flow_coefficient", h.cross_flow_coefficient),
+                        (
+                            "head_cross_flow_coefficient",
+                            h.head_cross_flow_coefficient.unwrap_or(0.0),
+                        ),
+                        ("body_lift_coefficient", h.body_lift_coefficient),
+                        ("head_potential_factor", h.head_potential_factor),
+                        ("tail_stock_lift_factor", h.tail_stock_lift_factor),
+                        ("surge_drag_scale", h.surge_drag_scale),
+                    ] {
+                        if !(v.is_finite() && v >= 0.0) {
+                            return Err(self.invalid(
+                                &format!("component[{i}].{key}"),
+                                v,
+                                "must be finite and not negative",
+                            ));
+                        }
+                    }
+                    if !(0.0..=1.0).contains(&h.body_lift_centre) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].body_lift_centre"),
+                            h.body_lift_centre,
+                            "must be between 0 (the nose) and 1 (the tail)",
+                        ));
+                    }
+                    if h.strips == 0 || h.strips > 10_000 {
+                        return Err(self.invalid(
+                            &format!("component[{i}].strips"),
+                            h.strips as f64,
+                            "must be between 1 and 10000",
+                        ));
+                    }
+                    let mut hull = HullForces {
+                        head_cross_flow: h
+                            .head_cross_flow_coefficient
+                            .unwrap_or(h.cross_flow_coefficient),
+                        body_lift: h.body_lift_coefficient,
+                        body_lift_centre: h.body_lift_centre,
+                        head_potential: h.head_potential_factor,
+                        tail_stock_lift: h.tail_stock_lift_factor,
+                        surge_drag_scale: h.surge_drag_scale,
+                        strips: h.strips,
+                        ..HullForces::default()
+                    };
+                    if let Some(robot) = robot {
+                        hull.prepare(robot);
+                    }
+                    parts.push(Part::Hull(hull));
+                }
                 ComponentSpec::Hydrostatics(_) => {
                     if !(mass_kg.is_finite() && mass_kg >= 0.0) {
                         return Err(self.invalid(
@@ -518,6 +603,7 @@ impl QuasiSteadySpec {
             leading_edge_suction: self.leading_edge_suction,
             rotational_circulation: self.rotational_circulation,
             fin_added_mass: self.fin_added_mass,
+            head_and_body_drag: self.head_and_body_drag,
             ..QuasiSteady::default()
         }
     }

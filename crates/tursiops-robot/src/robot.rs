@@ -177,6 +177,64 @@ pub struct Head {
     pub centroid_m: Vec3,
 }
 
+/// The hull's planform, for strip forces along the body: stations along the body link's
+/// x axis from the tail stock's end to the head joint (or the nose, for a robot without a
+/// head), each with its width and height, and the tail stock ahead of the fluke.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hull {
+    /// Stations `(x, width, height)`, m, in increasing x (tail first).
+    pub stations: Vec<[f64; 3]>,
+    /// The nose's x in the body frame, m (the head's tip, or the foremost station).
+    pub nose_x_m: f64,
+    /// The tail stock, if the robot has one.
+    pub tail_stock: Option<TailStock>,
+}
+
+impl Hull {
+    /// The width and height at `x` by linear interpolation between the stations (zero
+    /// outside them).
+    #[must_use]
+    pub fn section(&self, x: f64) -> (f64, f64) {
+        let s = &self.stations;
+        let (first, last) = match (s.first(), s.last()) {
+            (Some(f), Some(l)) => (f, l),
+            _ => return (0.0, 0.0),
+        };
+        if !(x >= first[0] && x <= last[0]) {
+            return (0.0, 0.0);
+        }
+        let k = s.partition_point(|p| p[0] <= x).clamp(1, s.len() - 1);
+        let (a, b) = (s[k - 1], s[k]);
+        let t = if b[0] > a[0] {
+            (x - a[0]) / (b[0] - a[0])
+        } else {
+            0.0
+        };
+        (a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]))
+    }
+
+    /// The aftmost and foremost stations' x, m.
+    #[must_use]
+    pub fn extent_m(&self) -> (f64, f64) {
+        match (self.stations.first(), self.stations.last()) {
+            (Some(f), Some(l)) => (f[0], l[0]),
+            _ => (0.0, 0.0),
+        }
+    }
+}
+
+/// The tail stock (caudal peduncle): a laterally flattened, sharp-edged part of the hull
+/// ahead of the fluke, a low-aspect-ratio lifting surface standing vertically.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TailStock {
+    /// Its trailing edge's x in the body frame (the fluke's root), m.
+    pub trailing_edge_x_m: f64,
+    /// Its length along x, m.
+    pub length_m: f64,
+    /// Its height (the lifting surface's span) at the trailing edge, m.
+    pub height_m: f64,
+}
+
 /// Body data that URDF cannot hold.
 #[derive(Clone, Debug)]
 pub struct BodyData {
@@ -240,6 +298,7 @@ pub struct Robot {
     body: BodyData,
     added_mass: AddedMass,
     head: Option<Head>,
+    hull: Option<Hull>,
     surfaces: Vec<Surface>,
     /// The first-order lag of each joint's servo, s (indexed by `JointId`; 0 for none).
     servo_lag_s: Vec<f64>,
@@ -284,6 +343,12 @@ impl Robot {
     #[must_use]
     pub fn head(&self) -> Option<&Head> {
         self.head.as_ref()
+    }
+
+    /// The hull's planform and tail stock (the hydro file's `[hull]`), if given.
+    #[must_use]
+    pub fn hull(&self) -> Option<&Hull> {
+        self.hull.as_ref()
     }
 
     /// The lifting surfaces (fins), in the hydro file's order.

@@ -12,6 +12,7 @@ pub(crate) struct HydroFile {
     pub body: BodySpec,
     pub added_mass: AddedMassSpec,
     pub head: Option<HeadSpec>,
+    pub hull: Option<HullSpec>,
     #[serde(default)]
     pub surface: Vec<SurfaceSpec>,
     #[serde(default)]
@@ -58,6 +59,28 @@ pub(crate) struct AddedMassSpec {
     pub roll_kg_m2: f64,
     pub pitch_kg_m2: f64,
     pub yaw_kg_m2: f64,
+}
+
+/// The hull's planform: stations along the body link's x axis, and its tail stock.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct HullSpec {
+    pub station_x_m: Vec<f64>,
+    pub width_m: Vec<f64>,
+    pub height_m: Vec<f64>,
+    pub nose_x_m: f64,
+    pub tail_stock: Option<TailStockSpec>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub assumed: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TailStockSpec {
+    pub trailing_edge_x_m: f64,
+    pub length_m: f64,
+    pub height_m: f64,
 }
 
 #[derive(Debug, Deserialize)]

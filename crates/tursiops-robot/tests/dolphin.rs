@@ -481,3 +481,66 @@ fn names_with_entities_or_repeated_are_read_and_refused_as_urdf_rs_would() {
         .to_string();
     assert!(e.contains("twin") && e.contains("big.urdf"), "{e}");
 }
+
+/// The dolphin's `[hull]`: seven stations from the fluke root to the head joint, the nose
+/// at the head's tip, sections interpolated linearly, the tail stock at the fluke root.
+#[test]
+fn hull_planform_is_read_and_interpolated() {
+    let robot = Robot::dolphin().unwrap();
+    let hull = robot.hull().expect("the dolphin has a [hull]");
+    assert_eq!(hull.stations.len(), 7);
+    assert_eq!(hull.extent_m(), (-0.40, 0.21));
+    assert_eq!(hull.nose_x_m, 0.48);
+    let (w, h) = hull.section(-0.35);
+    assert!(
+        (w - 0.05).abs() < 1e-12 && (h - 0.10).abs() < 1e-12,
+        "{w} {h}"
+    );
+    assert_eq!(hull.section(0.3), (0.0, 0.0));
+    let t = hull.tail_stock.expect("a tail stock");
+    assert_eq!(
+        (t.trailing_edge_x_m, t.length_m, t.height_m),
+        (-0.40, 0.15, 0.08)
+    );
+}
+
+/// A bad `[hull]` is one error naming the file, the key and the value.
+#[test]
+fn bad_hull_tables_are_rejected_with_their_key() {
+    let cases = [
+        (
+            "station_x_m = [-0.40, -0.30,",
+            "station_x_m = [-0.40, -0.50,",
+            "hull.station_x_m[1]",
+        ),
+        ("width_m     = [0.03, ", "width_m     = [", "hull.width_m"),
+        (
+            "height_m    = [0.08,",
+            "height_m    = [-0.08,",
+            "hull.height_m[0]",
+        ),
+        ("nose_x_m = 0.48", "nose_x_m = 0.1", "hull.nose_x_m"),
+        (
+            "height_m = 0.08  ",
+            "height_m = 0.0  ",
+            "hull.tail_stock.height_m",
+        ),
+    ];
+    for (from, to, key) in cases {
+        assert!(tursiops_robot::DOLPHIN_HYDRO.contains(from), "{from}");
+        let hydro = tursiops_robot::DOLPHIN_HYDRO.replacen(from, to, 1);
+        let err = Robot::from_strs(
+            tursiops_robot::DOLPHIN_URDF,
+            Path::new("d.urdf"),
+            &hydro,
+            Path::new("d.hydro.toml"),
+            "t",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("d.hydro.toml") && err.contains(key) && !err.contains('\n'),
+            "{key}: {err}"
+        );
+    }
+}

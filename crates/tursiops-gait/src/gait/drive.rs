@@ -58,6 +58,7 @@ impl PatternGait {
             unused
         };
         let posture = p.pectoral_posture_rad;
+        let outer_posture = p.outer_posture_rad.unwrap_or(posture);
         let held = "pectoral posture + swing bias";
         let swung = "swing amplitude + posture + bias";
         let fins = match p.pattern {
@@ -77,7 +78,7 @@ impl PatternGait {
                     osc(0.0, posture + p.swing_bias_rad, 0.0),
                     held,
                 ),
-                (self.swing[1], osc(0.0, posture, 0.0), held),
+                (self.swing[1], osc(0.0, outer_posture, 0.0), held),
             ],
             Pattern::Swinging => [
                 (
@@ -89,7 +90,7 @@ impl PatternGait {
                     self.swing[1],
                     osc(
                         ratio * p.swing_amplitude_rad,
-                        posture,
+                        outer_posture,
                         -p.pectoral_phase_rad,
                     ),
                     swung,

@@ -12,9 +12,93 @@ use crate::{Mat3, Vec3};
 
 use super::urdf_fast::Description;
 use super::{
-    AddedMass, BodyData, Fluid, Head, Joint, JointId, JointKind, Link, LinkId, NEXT_ROBOT_ID,
-    Robot, Side, Surface, SurfaceRole,
+    AddedMass, BodyData, Fluid, Head, Hull, Joint, JointId, JointKind, Link, LinkId, NEXT_ROBOT_ID,
+    Robot, Side, Surface, SurfaceRole, TailStock,
 };
+use crate::spec::HullSpec;
+
+/// The `[hull]` table checked: at least two stations, one width and one height each, x
+/// increasing, sizes finite and not negative, the nose at or ahead of the foremost station,
+/// the tail stock's sizes positive.
+fn hull(path: &Path, h: &HullSpec) -> Result<Hull, RobotError> {
+    let n = h.station_x_m.len();
+    if n < 2 {
+        return Err(invalid(
+            path,
+            "hull.station_x_m",
+            n as f64,
+            "needs at least two stations (this is how many there are)",
+        ));
+    }
+    for (key, len) in [
+        ("hull.width_m", h.width_m.len()),
+        ("hull.height_m", h.height_m.len()),
+    ] {
+        if len != n {
+            return Err(invalid(
+                path,
+                key,
+                len as f64,
+                &format!("needs one value per station ({n}); this is how many there are"),
+            ));
+        }
+    }
+    let mut stations = Vec::with_capacity(n);
+    for i in 0..n {
+        let x = h.station_x_m[i];
+        if !x.is_finite() {
+            return Err(invalid(
+                path,
+                format!("hull.station_x_m[{i}]"),
+                x,
+                "must be finite",
+            ));
+        }
+        if i > 0 && x <= h.station_x_m[i - 1] {
+            return Err(invalid(
+                path,
+                format!("hull.station_x_m[{i}]"),
+                x,
+                "stations must increase in x (tail first)",
+            ));
+        }
+        let w = non_negative(path, &format!("hull.width_m[{i}]"), h.width_m[i])?;
+        let ht = non_negative(path, &format!("hull.height_m[{i}]"), h.height_m[i])?;
+        stations.push([x, w, ht]);
+    }
+    let front = h.station_x_m[n - 1];
+    if !(h.nose_x_m.is_finite() && h.nose_x_m >= front) {
+        return Err(invalid(
+            path,
+            "hull.nose_x_m",
+            h.nose_x_m,
+            &format!("must be finite and at or ahead of the foremost station ({front})"),
+        ));
+    }
+    let tail_stock = match &h.tail_stock {
+        None => None,
+        Some(t) => {
+            if !t.trailing_edge_x_m.is_finite() {
+                return Err(invalid(
+                    path,
+                    "hull.tail_stock.trailing_edge_x_m",
+                    t.trailing_edge_x_m,
+                    "must be finite",
+                ));
+            }
+            Some(TailStock {
+                trailing_edge_x_m: t.trailing_edge_x_m,
+                length_m: positive(path, "hull.tail_stock.length_m", t.length_m)?,
+                height_m: positive(path, "hull.tail_stock.height_m", t.height_m)?,
+            })
+        }
+    };
+    Ok(Hull {
+        stations,
+        nose_x_m: h.nose_x_m,
+        tail_stock,
+    })
+}
 
 fn invalid(path: &Path, key: impl Into<String>, value: f64, reason: &str) -> RobotError {
     RobotError::InvalidValue {
@@ -212,6 +296,10 @@ impl Robot {
                 centroid_m: finite3(hp, "head.centroid_m", h.centroid_m)?,
             }),
         };
+        let hull = match &file.hull {
+            None => None,
+            Some(h) => Some(hull(hp, h)?),
+        };
         let mut surfaces = Vec::with_capacity(file.surface.len());
         for (i, s) in file.surface.iter().enumerate() {
             let k = |name: &str| format!("surface[{i}].{name}");
@@ -285,6 +373,7 @@ impl Robot {
             body,
             added_mass,
             head,
+            hull,
             surfaces,
             servo_lag_s,
             files: Vec::new(),
