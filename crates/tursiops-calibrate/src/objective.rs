@@ -1,13 +1,11 @@
 //! The calibration objective: relative errors of the reported numbers and measured
 //! points, then the weighted trend violations, in the norm a setup asks for.
 
-use rayon::prelude::*;
 use tursiops::Error;
-use tursiops::metrics::TurningMetrics;
 
 use crate::reference::Reference;
 use crate::setup::Setup;
-use crate::validate::{pattern_of, validate};
+use crate::validate::{check_points, validate};
 
 /// The residuals calibration minimises: relative errors of every reported number (four
 /// per series) and of every measured point's radius and yaw rate.
@@ -39,24 +37,8 @@ fn objective(setup: &Setup, reference: &Reference) -> Result<(Vec<f64>, Vec<f64>
             trends.extend(c.trend_violations().into_iter().map(|v| TREND_WEIGHT * v));
         }
     }
-    let pts: Vec<TurningMetrics> = reference
-        .point
-        .par_iter()
-        .map(|p| {
-            setup.metrics(
-                pattern_of(&p.pattern)?,
-                p.pectoral_frequency_hz,
-                p.head_offset_deg,
-            )
-        })
-        .collect::<Result<_, Error>>()?;
-    for (p, m) in reference.point.iter().zip(&pts) {
-        if let Some(y) = p.yaw_rate_rad_s {
-            r.push((m.yaw_rate_rad_s - y) / y.abs().max(1e-9));
-        }
-        if let Some(rad) = p.radius_m {
-            r.push((m.radius_m - rad) / rad.abs().max(1e-9));
-        }
+    for c in check_points(setup, reference)? {
+        r.extend(c.relative_errors());
     }
     let finite = |v: Vec<f64>| {
         v.into_iter()

@@ -147,7 +147,8 @@ impl PointCheck {
 }
 
 /// Simulates every measured point of `reference` (in parallel) and compares: the
-/// relative errors are `(simulated - measured) / |measured|`, the yaw rate signed.
+/// relative errors are `(simulated - measured) / |measured|` (the measurement at least
+/// 1e-9), the yaw rate signed.
 pub fn check_points(setup: &Setup, reference: &Reference) -> Result<Vec<PointCheck>, Error> {
     let sims: Vec<TurningMetrics> = reference
         .point

@@ -198,11 +198,16 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
             let num = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
             let err = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:+.3}"));
             for p in &points {
-                let setting = if p.point.pattern.eq_ignore_ascii_case("III") {
-                    format!("head {} deg", p.point.head_offset_deg)
-                } else {
-                    format!("{} Hz", p.point.pectoral_frequency_hz)
-                };
+                // The settings the point's pattern uses (check_points parsed it).
+                let pattern: Option<tursiops::gait::Pattern> = p.point.pattern.parse().ok();
+                let mut parts = Vec::new();
+                if pattern.is_some_and(|q| q.uses_fins()) {
+                    parts.push(format!("{} Hz", p.point.pectoral_frequency_hz));
+                }
+                if pattern.is_some_and(|q| q.uses_head()) {
+                    parts.push(format!("head {} deg", p.point.head_offset_deg));
+                }
+                let setting = parts.join(", ");
                 outln!(
                     "{:<8} {:<18} {:>10} {:>10.4} {:>8}   {:>8} {:>9.4} {:>8}",
                     p.point.pattern,

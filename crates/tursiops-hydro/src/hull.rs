@@ -85,8 +85,8 @@ struct Geometry {
     head_base_height: f64,
     /// d^2 of the body lift, m^2.
     lift_d2: f64,
-    /// The body lift's centre of pressure x, m.
-    lift_x: f64,
+    /// The nose's x, m (the body lift's centre of pressure is measured from it).
+    nose_x: f64,
     /// The tail stock's `(x, h_TE^2)`, if any.
     tail_stock: Option<(f64, f64)>,
 }
@@ -157,7 +157,7 @@ impl Geometry {
             head_side_area,
             head_base_height,
             lift_d2: body.width_m * body.height_m,
-            lift_x: nose,
+            nose_x: nose,
             tail_stock: hull.and_then(|h| h.tail_stock).map(|t| {
                 (
                     t.trailing_edge_x_m + 0.5 * t.length_m,
@@ -238,7 +238,7 @@ impl HullForces {
         );
 
         // Viscous body lift at its centre of pressure.
-        let x_cp = g.lift_x - self.body_lift_centre * robot.body().length_m;
+        let x_cp = g.nose_x - self.body_lift_centre * robot.body().length_m;
         let k_lift = -0.5 * rho * self.body_lift * g.lift_d2 * u_abs;
         let lift = Vec3::new(
             0.0,
@@ -272,15 +272,16 @@ impl HullForces {
             let a = k.normal; // the head link's x axis
             let v_a = a.dot(&v_h);
             let perp = v_h - a * v_a;
-            let mut f = a
+            let drag = a
                 * (-self.surge_drag_scale * g.head_axial * pow_three_fifths(v_a.abs()) * v_a)
                 + perp * (-0.5 * rho * self.head_cross_flow * g.head_side_area * perp.norm());
-            sink("head_drag", Wrench::at_point(f, r));
+            sink("head_drag", Wrench::at_point(drag, r));
             // (x.V_b) V_b,perp(x) is (u_b, 0, 0)-free: (0, u_b v_b, u_b w_b).
             let offset = perp * v_a - Vec3::new(0.0, rigid.x * rigid.y, rigid.x * rigid.z);
             let h0 = g.head_base_height;
-            f = offset * (-0.5 * rho * self.head_potential * std::f64::consts::FRAC_PI_2 * h0 * h0);
-            sink("head_offset_potential", Wrench::at_point(f, r));
+            let potential =
+                offset * (-0.5 * rho * self.head_potential * std::f64::consts::FRAC_PI_2 * h0 * h0);
+            sink("head_offset_potential", Wrench::at_point(potential, r));
         }
     }
 }

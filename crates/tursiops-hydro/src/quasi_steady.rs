@@ -645,9 +645,10 @@ impl QuasiSteady {
             }
         }
         // Head drag and its moment, eqs. 27-30.
-        if !self.head_and_body_drag {
-            // The hull component owns them; eq. 33's moment damping stays.
-        } else if let (Some(head), Some(k)) = (robot.head(), input.kinematics.head.as_ref()) {
+        // Off when a hull component owns them (eq. 33's moment damping stays).
+        if self.head_and_body_drag
+            && let (Some(head), Some(k)) = (robot.head(), input.kinematics.head.as_ref())
+        {
             let v = match self.head_velocity {
                 HeadVelocity::Local => body.point_velocity(&k.position_m, &k.velocity_m_s),
                 HeadVelocity::Body => body.linear_velocity_m_s,

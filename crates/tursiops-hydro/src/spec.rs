@@ -418,38 +418,27 @@ impl ModelSpec {
                     parts.push(Part::QuasiSteady(model));
                 }
                 ComponentSpec::Resistive(r) => {
-                    for (key, v) in [
-                        ("fin_normal_drag_coefficient", r.fin_normal_drag_coefficient),
-                        (
-                            "fin_tangential_drag_coefficient",
-                            r.fin_tangential_drag_coefficient,
-                        ),
-                        ("body_cross_flow_coefficient", r.body_cross_flow_coefficient),
-                        (
-                            "body_axial_friction_coefficient",
-                            r.body_axial_friction_coefficient,
-                        ),
-                        (
-                            "head_cross_flow_coefficient",
-                            r.head_cross_flow_coefficient.unwrap_or(0.0),
-                        ),
-                        ("head_potential_factor", r.head_potential_factor),
-                    ] {
-                        if !(v.is_finite() && v >= 0.0) {
-                            return Err(self.invalid(
-                                &format!("component[{i}].{key}"),
-                                v,
-                                "must be finite and not negative",
-                            ));
-                        }
-                    }
-                    if r.strips == 0 || r.strips > 10_000 {
-                        return Err(self.invalid(
-                            &format!("component[{i}].strips"),
-                            r.strips as f64,
-                            "must be between 1 and 10000",
-                        ));
-                    }
+                    self.non_negative(
+                        i,
+                        &[
+                            ("fin_normal_drag_coefficient", r.fin_normal_drag_coefficient),
+                            (
+                                "fin_tangential_drag_coefficient",
+                                r.fin_tangential_drag_coefficient,
+                            ),
+                            ("body_cross_flow_coefficient", r.body_cross_flow_coefficient),
+                            (
+                                "body_axial_friction_coefficient",
+                                r.body_axial_friction_coefficient,
+                            ),
+                            (
+                                "head_cross_flow_coefficient",
+                                r.head_cross_flow_coefficient.unwrap_or(0.0),
+                            ),
+                            ("head_potential_factor", r.head_potential_factor),
+                        ],
+                    )?;
+                    self.strip_count(i, r.strips)?;
                     let mut resistive = Resistive {
                         fin_normal: r.fin_normal_drag_coefficient,
                         fin_tangential: r.fin_tangential_drag_coefficient,
@@ -512,25 +501,20 @@ impl ModelSpec {
                     })));
                 }
                 ComponentSpec::Hull(h) => {
-                    for (key, v) in [
-                        ("cross_flow_coefficient", h.cross_flow_coefficient),
-                        (
-                            "head_cross_flow_coefficient",
-                            h.head_cross_flow_coefficient.unwrap_or(0.0),
-                        ),
-                        ("body_lift_coefficient", h.body_lift_coefficient),
-                        ("head_potential_factor", h.head_potential_factor),
-                        ("tail_stock_lift_factor", h.tail_stock_lift_factor),
-                        ("surge_drag_scale", h.surge_drag_scale),
-                    ] {
-                        if !(v.is_finite() && v >= 0.0) {
-                            return Err(self.invalid(
-                                &format!("component[{i}].{key}"),
-                                v,
-                                "must be finite and not negative",
-                            ));
-                        }
-                    }
+                    self.non_negative(
+                        i,
+                        &[
+                            ("cross_flow_coefficient", h.cross_flow_coefficient),
+                            (
+                                "head_cross_flow_coefficient",
+                                h.head_cross_flow_coefficient.unwrap_or(0.0),
+                            ),
+                            ("body_lift_coefficient", h.body_lift_coefficient),
+                            ("head_potential_factor", h.head_potential_factor),
+                            ("tail_stock_lift_factor", h.tail_stock_lift_factor),
+                            ("surge_drag_scale", h.surge_drag_scale),
+                        ],
+                    )?;
                     if !(0.0..=1.0).contains(&h.body_lift_centre) {
                         return Err(self.invalid(
                             &format!("component[{i}].body_lift_centre"),
@@ -538,13 +522,7 @@ impl ModelSpec {
                             "must be between 0 (the nose) and 1 (the tail)",
                         ));
                     }
-                    if h.strips == 0 || h.strips > 10_000 {
-                        return Err(self.invalid(
-                            &format!("component[{i}].strips"),
-                            h.strips as f64,
-                            "must be between 1 and 10000",
-                        ));
-                    }
+                    self.strip_count(i, h.strips)?;
                     let mut hull = HullForces {
                         head_cross_flow: h
                             .head_cross_flow_coefficient
@@ -575,6 +553,32 @@ impl ModelSpec {
             }
         }
         Ok(Composite::from_parts(self.name.clone(), parts))
+    }
+
+    /// Each `(key, value)` of component `i` finite and not negative.
+    fn non_negative(&self, i: usize, values: &[(&str, f64)]) -> Result<(), HydroError> {
+        for &(key, v) in values {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(self.invalid(
+                    &format!("component[{i}].{key}"),
+                    v,
+                    "must be finite and not negative",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Component `i`'s number of strips, 1 to 10000.
+    fn strip_count(&self, i: usize, strips: usize) -> Result<(), HydroError> {
+        if strips == 0 || strips > 10_000 {
+            return Err(self.invalid(
+                &format!("component[{i}].strips"),
+                strips as f64,
+                "must be between 1 and 10000",
+            ));
+        }
+        Ok(())
     }
 
     fn invalid(&self, key: &str, v: f64, reason: &str) -> HydroError {

@@ -10,6 +10,17 @@ fn dolphin() -> Robot {
     Robot::dolphin().expect("embedded dolphin loads")
 }
 
+/// The dolphin's URDF with `hydro` as its hydro file (`d.urdf`, `d.hydro.toml`).
+fn with_hydro(hydro: &str) -> Result<Robot, tursiops_robot::RobotError> {
+    Robot::from_strs(
+        tursiops_robot::DOLPHIN_URDF,
+        Path::new("d.urdf"),
+        hydro,
+        Path::new("d.hydro.toml"),
+        "t",
+    )
+}
+
 #[test]
 fn composite_mass_and_inertia_are_the_papers() {
     let rb = dolphin().rigid_body();
@@ -140,14 +151,7 @@ fn element_velocity_is_the_derivative_of_position() {
 #[test]
 fn hydro_file_naming_a_missing_link_is_an_error_naming_it() {
     let hydro = tursiops_robot::DOLPHIN_HYDRO.replace("link = \"head\"", "link = \"snout\"");
-    let err = Robot::from_strs(
-        tursiops_robot::DOLPHIN_URDF,
-        Path::new("d.urdf"),
-        &hydro,
-        Path::new("d.hydro.toml"),
-        "test",
-    )
-    .unwrap_err();
+    let err = with_hydro(&hydro).unwrap_err();
     assert!(matches!(err, RobotError::MissingLink { .. }));
     let msg = err.to_string();
     assert!(
@@ -175,14 +179,7 @@ fn malformed_urdf_is_an_error_naming_the_file() {
 #[test]
 fn negative_area_is_rejected_with_its_key() {
     let hydro = tursiops_robot::DOLPHIN_HYDRO.replace("area_m2 = 0.083", "area_m2 = -0.083");
-    let err = Robot::from_strs(
-        tursiops_robot::DOLPHIN_URDF,
-        Path::new("d.urdf"),
-        &hydro,
-        Path::new("d.hydro.toml"),
-        "t",
-    )
-    .unwrap_err();
+    let err = with_hydro(&hydro).unwrap_err();
     assert!(
         err.to_string().contains("surface[0].area_m2") && err.to_string().contains("-0.083"),
         "{err}"
@@ -192,14 +189,7 @@ fn negative_area_is_rejected_with_its_key() {
 #[test]
 fn unknown_key_is_rejected() {
     let hydro = tursiops_robot::DOLPHIN_HYDRO.replace("[head]", "[head]\nareaa_m2 = 1.0");
-    let err = Robot::from_strs(
-        tursiops_robot::DOLPHIN_URDF,
-        Path::new("d.urdf"),
-        &hydro,
-        Path::new("d.hydro.toml"),
-        "t",
-    )
-    .unwrap_err();
+    let err = with_hydro(&hydro).unwrap_err();
     assert!(err.to_string().contains("areaa_m2"), "{err}");
 }
 
@@ -529,15 +519,7 @@ fn bad_hull_tables_are_rejected_with_their_key() {
     for (from, to, key) in cases {
         assert!(tursiops_robot::DOLPHIN_HYDRO.contains(from), "{from}");
         let hydro = tursiops_robot::DOLPHIN_HYDRO.replacen(from, to, 1);
-        let err = Robot::from_strs(
-            tursiops_robot::DOLPHIN_URDF,
-            Path::new("d.urdf"),
-            &hydro,
-            Path::new("d.hydro.toml"),
-            "t",
-        )
-        .unwrap_err()
-        .to_string();
+        let err = with_hydro(&hydro).unwrap_err().to_string();
         assert!(
             err.contains("d.hydro.toml") && err.contains(key) && !err.contains('\n'),
             "{key}: {err}"
