@@ -159,6 +159,17 @@ pub struct QuasiSteady {
     /// The head's and body's drag of eqs. 27-32 (true, the paper); false when a hull
     /// component owns the hull's forces.
     pub head_and_body_drag: bool,
+    /// Blade elements along each fin's span (default 1: the whole fin at its centroid, as
+    /// the paper writes eqs. 3-26). With `n > 1` each fin is cut into `n` strips of equal
+    /// width across its span, each with its own velocity (the fin's rotation about its
+    /// root makes the tip faster than the centroid) and its force at its own centre
+    /// (blade-element theory; Blake 1979). A strip keeps the whole fin's chord, aspect
+    /// ratio (Helmbold's slope) and stroke time.
+    pub blade_elements: usize,
+    /// Skin friction of a fin's faces against the spanwise flow, on both faces
+    /// (`-1/2 rho C_f 2 S |V_s| V_s` along the span; default 0). With
+    /// [`DragInflow::Chordwise`] the spanwise flow meets no section drag, only this.
+    pub skin_friction_coefficient: f64,
     /// The constants of the robot it was prepared for ([`QuasiSteady::prepare`]); an
     /// evaluation uses them for that robot ([`Robot::id`]) and computes them element by
     /// element for any other. Opaque: leave it at its default and call `prepare`.
@@ -262,6 +273,8 @@ impl Default for QuasiSteady {
             rotational_circulation: false,
             fin_added_mass: false,
             head_and_body_drag: true,
+            blade_elements: 1,
+            skin_friction_coefficient: 0.0,
             prepared: PreparedConstants::default(),
         }
     }
@@ -473,9 +486,16 @@ impl QuasiSteady {
         } else {
             Vec3::zeros()
         };
+        // Skin friction of both faces against the spanwise flow.
+        let friction = if self.skin_friction_coefficient > 0.0 {
+            let vs = k.span.dot(&v);
+            k.span * (-2.0 * c.half_rho_area * self.skin_friction_coefficient * vs.abs() * vs)
+        } else {
+            Vec3::zeros()
+        };
         FinForces {
             lift,
-            drag: drag + induced,
+            drag: drag + induced + friction,
             pressure,
         }
     }
@@ -621,8 +641,58 @@ impl QuasiSteady {
                 omega_body: body.angular_velocity_rad_s,
                 lag,
             };
-            let f = self.fin(surface, c, k, v, circulation, inv_e);
             let r = k.position_m;
+            if self.blade_elements > 1 {
+                // Blade elements: the fin in strips across its span (see `blade_elements`).
+                let n = self.blade_elements;
+                let inv_n = 1.0 / n as f64;
+                let strip = ElementConstants {
+                    drag: c.drag * inv_n,
+                    half_rho_area: c.half_rho_area * inv_n,
+                    ..*c
+                };
+                let (mut lift, mut drag, mut pressure) =
+                    (Wrench::zero(), Wrench::zero(), Wrench::zero());
+                for j in 0..n {
+                    let offset = k.span * (c.span * ((j as f64 + 0.5) * inv_n - 0.5));
+                    let kj = ElementKinematics {
+                        position_m: r + offset,
+                        velocity_m_s: k.velocity_m_s + k.angular_velocity_rad_s.cross(&offset),
+                        ..*k
+                    };
+                    let v = body.point_velocity(&kj.position_m, &kj.velocity_m_s);
+                    let f = self.fin(surface, &strip, &kj, v, circulation, inv_e);
+                    if SPLIT {
+                        lift += Wrench::at_point(f.lift, kj.position_m);
+                        drag += Wrench::at_point(f.drag, kj.position_m);
+                        pressure += Wrench::at_point(f.pressure, kj.position_m);
+                    } else {
+                        lift += Wrench::at_point(f.lift + f.drag + f.pressure, kj.position_m);
+                    }
+                }
+                if pectoral && added_mass {
+                    let m = FinMotion::of(body, k);
+                    let u = m.velocity.dot(&k.chord);
+                    let name = if SPLIT { labels(surface)[3] } else { "" };
+                    sink(
+                        name,
+                        m.apparent_mass(c.added_mass, c.half_chord, c.span, u, k),
+                    );
+                }
+                if SPLIT {
+                    let [lift_name, drag_name, pressure_name, _] = labels(surface);
+                    sink(lift_name, lift);
+                    sink(drag_name, drag);
+                    if surface.role == SurfaceRole::Caudal && self.pressure_law != PressureLaw::Off
+                    {
+                        sink(pressure_name, pressure);
+                    }
+                } else {
+                    sink("", lift);
+                }
+                continue;
+            }
+            let f = self.fin(surface, c, k, v, circulation, inv_e);
             // The pectoral fins' added mass (see `fin_added_mass`).
             if pectoral && added_mass {
                 let m = FinMotion::of(body, k);

@@ -233,6 +233,17 @@ pub struct QuasiSteadySpec {
     /// true, the paper); false when a `hull` component owns the hull's forces.
     #[serde(default = "yes")]
     pub head_and_body_drag: bool,
+    /// Blade elements along each fin's span, 1 to 10000 (default 1: the whole fin at its
+    /// centroid, as the paper).
+    #[serde(default = "single")]
+    pub blade_elements: usize,
+    /// Skin friction coefficient of a fin's faces against the spanwise flow (default 0).
+    #[serde(default)]
+    pub skin_friction_coefficient: f64,
+}
+
+fn single() -> usize {
+    1
 }
 
 fn broadside() -> f64 {
@@ -402,6 +413,17 @@ impl ModelSpec {
                             &format!("component[{i}].normal_force_coefficient"),
                             q.normal_force_coefficient,
                             "must be finite and not negative",
+                        ));
+                    }
+                    self.non_negative(
+                        i,
+                        &[("skin_friction_coefficient", q.skin_friction_coefficient)],
+                    )?;
+                    if q.blade_elements == 0 || q.blade_elements > 10_000 {
+                        return Err(self.invalid(
+                            &format!("component[{i}].blade_elements"),
+                            q.blade_elements as f64,
+                            "must be between 1 and 10000",
                         ));
                     }
                     if !(0.0..=1.0).contains(&q.leading_edge_suction) {
@@ -608,6 +630,8 @@ impl QuasiSteadySpec {
             rotational_circulation: self.rotational_circulation,
             fin_added_mass: self.fin_added_mass,
             head_and_body_drag: self.head_and_body_drag,
+            blade_elements: self.blade_elements,
+            skin_friction_coefficient: self.skin_friction_coefficient,
             ..QuasiSteady::default()
         }
     }
