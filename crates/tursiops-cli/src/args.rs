@@ -16,6 +16,10 @@ use crate::values::{self, ModelArg, Six, TankArg};
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// Let an output replace a read-only file (an output over a link, pipe, device or
+    /// input file is refused regardless).
+    #[arg(long, global = true)]
+    pub force: bool,
 }
 
 #[derive(Debug, Subcommand)]

@@ -63,31 +63,6 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             }
         },
     )?;
-    if let Some(out) = &a.out {
-        let when = utc_now();
-        let text = calibrated_model(&setup, &cal, &a.data, &when)?;
-        write_atomic(
-            "--out",
-            out,
-            format!(
-                "# Written by `tursiops calibrate --data {} --model {}{} --free {} --norm {} --method {} --iterations {} --duration {}`.\n{text}",
-                a.data.display(),
-                a.setup.model,
-                a.setup
-                    .robot
-                    .as_ref()
-                    .map(|r| format!(" --robot {}", r.display()))
-                    .unwrap_or_default(),
-                free.iter().map(|p| p.name()).collect::<Vec<_>>().join(","),
-                a.norm_exponent,
-                method_flag,
-                a.iterations,
-                a.duration_s
-            )
-            .as_bytes(),
-            &inputs,
-        )?;
-    }
     if a.json {
         outln!(
             "{}",
@@ -146,6 +121,32 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
         for u in &cal.unidentifiable {
             outln!("  NOT IDENTIFIABLE: {u}");
         }
+    }
+    // Written after the fitted values are printed, so that a failing write loses none.
+    if let Some(out) = &a.out {
+        let when = utc_now();
+        let text = calibrated_model(&setup, &cal, &a.data, &when)?;
+        write_atomic(
+            "--out",
+            out,
+            format!(
+                "# Written by `tursiops calibrate --data {} --model {}{} --free {} --norm {} --method {} --iterations {} --duration {}`.\n{text}",
+                a.data.display(),
+                a.setup.model,
+                a.setup
+                    .robot
+                    .as_ref()
+                    .map(|r| format!(" --robot {}", r.display()))
+                    .unwrap_or_default(),
+                free.iter().map(|p| p.name()).collect::<Vec<_>>().join(","),
+                a.norm_exponent,
+                method_flag,
+                a.iterations,
+                a.duration_s
+            )
+            .as_bytes(),
+            &inputs,
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -13,6 +13,7 @@ use crate::case::{Case, Lists, case, load_model_spec, load_robot};
 use crate::output::{RunRecord, angle_deg, check_output, write_atomic_with};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    crate::output::allow_replacing_read_only(cli.force);
     match cli.command {
         Command::Robot(a) => robot(a),
         Command::Simulate(a) => simulate(*a),

@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, bail};
 use serde::Serialize;
@@ -72,9 +73,38 @@ fn kind(t: std::fs::FileType) -> &'static str {
     }
 }
 
-/// Checks before a run that `path` can take its output: a new path in an existing folder,
-/// or a regular file that is none of `inputs`. Links, pipes and devices are refused: the
-/// atomic rename would replace them with a regular file.
+/// Whether a read-only output file may be replaced (`--force`).
+static FORCE: AtomicBool = AtomicBool::new(false);
+
+/// Lets outputs replace read-only files (the global `--force`).
+pub fn allow_replacing_read_only(yes: bool) {
+    FORCE.store(yes, Ordering::Relaxed);
+}
+
+/// How this tool's temporary outputs end: `.<target>.<random>.tursiops-partial`, hidden,
+/// in the target's folder, never the name of an output.
+pub const PARTIAL_SUFFIX: &str = ".tursiops-partial";
+
+/// A new temporary file for `path`'s output in its folder: created exclusively
+/// (`O_CREAT | O_EXCL`, so no existing file, link or pipe is opened or followed) under an
+/// unpredictable name, with `mode` (before the umask).
+fn partial_file(path: &Path, mode: u32) -> std::io::Result<tempfile::NamedTempFile> {
+    use std::os::unix::fs::PermissionsExt;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "out".into());
+    tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(PARTIAL_SUFFIX)
+        .permissions(std::fs::Permissions::from_mode(mode))
+        .tempfile_in(folder(path))
+}
+
+/// Checks before a run that `path` can take its output: a new path or a regular file that
+/// is none of `inputs` and not read-only (unless `--force`), in a folder this process can
+/// write in (tried by creating and removing a temporary file there). Links, pipes and
+/// devices are refused: the atomic rename would replace them with a regular file.
 pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result<()> {
     let shown = path.display();
     match std::fs::symlink_metadata(path) {
@@ -82,7 +112,7 @@ pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result
             "{flag} {shown}: {}; output goes only to a new path or over a regular file",
             kind(m.file_type())
         ),
-        Ok(_) => {
+        Ok(m) => {
             let canon = |p: &Path| std::fs::canonicalize(p).ok();
             let target = canon(path);
             if inputs
@@ -90,6 +120,9 @@ pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result
                 .any(|i| target.is_some() && canon(i) == target)
             {
                 bail!("{flag} {shown}: refusing to write over an input file");
+            }
+            if m.permissions().readonly() && !FORCE.load(Ordering::Relaxed) {
+                bail!("{flag} {shown}: the file is read-only; --force replaces it");
             }
         }
         Err(_) => {
@@ -100,6 +133,13 @@ pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result
                 Err(e) => bail!("{flag} {shown}: folder {}: {e}", dir.display()),
             }
         }
+    }
+    // The probe is removed when it is dropped.
+    if let Err(e) = partial_file(path, 0o600) {
+        bail!(
+            "{flag} {shown}: cannot write in folder {}: {e}",
+            folder(path).display()
+        );
     }
     Ok(())
 }
@@ -115,41 +155,49 @@ pub fn write_atomic(flag: &str, path: &Path, bytes: &[u8], inputs: &[&Path]) -> 
     write_atomic_with(flag, path, inputs, |w| w.write_all(bytes))
 }
 
-/// Writes `path` atomically through `write`: a temporary file in the same folder, flushed,
-/// then renamed over the target, so an interrupted run never leaves a truncated file (and
-/// a signal removes the temporary file). Refuses what [`check_output`] refuses.
+/// Writes `path` atomically through `write`: a temporary file in the same folder
+/// ([`PARTIAL_SUFFIX`], created exclusively under an unpredictable name), flushed, then
+/// renamed over the target, so an interrupted run never leaves a truncated file (and a
+/// signal removes the temporary file). A replaced file keeps its mode. Refuses what
+/// [`check_output`] refuses.
 pub fn write_atomic_with(
     flag: &str,
     path: &Path,
     inputs: &[&Path],
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> anyhow::Result<()> {
+    use std::os::unix::fs::PermissionsExt;
     check_output(flag, path, inputs)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| "out".into());
-    let tmp = folder(path).join(format!(".{name}.tmp{}", std::process::id()));
+    // A replaced file keeps its mode; a new one gets 0666 less the umask, as any program's.
+    let kept = std::fs::metadata(path)
+        .ok()
+        .map(|m| m.permissions().mode() & 0o7777);
     remove_temporaries_on_signal();
-    if let Ok(mut files) = TEMPORARY.lock() {
-        files.push(tmp.clone());
-    }
     let result = (|| -> std::io::Result<()> {
-        let file = std::fs::File::create(&tmp)?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
-        write(&mut w)?;
-        let file = w
-            .into_inner()
-            .map_err(std::io::IntoInnerError::into_error)?;
-        file.sync_all()?;
-        std::fs::rename(&tmp, path)
+        let partial = partial_file(path, kept.unwrap_or(0o666))?;
+        let tmp = partial.path().to_path_buf();
+        if let Ok(mut files) = TEMPORARY.lock() {
+            files.push(tmp.clone());
+        }
+        let written = (|| {
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, partial.as_file());
+            write(&mut w)?;
+            w.flush()?;
+            drop(w);
+            // The umask may have narrowed the mode the replaced file had.
+            if let Some(mode) = kept {
+                partial
+                    .as_file()
+                    .set_permissions(std::fs::Permissions::from_mode(mode))?;
+            }
+            partial.as_file().sync_all()?;
+            partial.persist(path).map(drop).map_err(|e| e.error)
+        })();
+        if let Ok(mut files) = TEMPORARY.lock() {
+            files.retain(|f| f != &tmp);
+        }
+        written
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    if let Ok(mut files) = TEMPORARY.lock() {
-        files.retain(|f| f != &tmp);
-    }
     result.with_context(|| format!("{}: cannot write", path.display()))
 }
 

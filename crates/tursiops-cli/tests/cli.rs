@@ -743,6 +743,124 @@ fn output_onto_a_link_or_a_pipe_leaves_it_alone() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Links and pipes planted where a temporary output would once have been named
+/// (`.<target>.tmp<pid>`, predictable) catch nothing: the temporary is created
+/// exclusively under an unpredictable name, and every other file stays as it was.
+#[test]
+fn planted_links_and_pipes_do_not_catch_the_temporary_output() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("planted");
+    let precious = dir.join("precious.txt");
+    std::fs::write(&precious, "kept\n").unwrap();
+    for (plant, out) in [
+        ("ln -s precious.txt .victim.csv.tmp$$", "victim.csv"),
+        ("mkfifo .pipe.csv.tmp$$", "pipe.csv"),
+    ] {
+        let script = format!(
+            "cd '{}' && {plant} && exec '{}' simulate --duration 3 --out {out}",
+            dir.display(),
+            env!("CARGO_BIN_EXE_tursiops")
+        );
+        let status = Command::new("sh")
+            .args(["-c", &script])
+            .stdout(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert!(status.success(), "{plant}");
+        let written = std::fs::symlink_metadata(dir.join(out)).unwrap();
+        assert!(written.file_type().is_file(), "{out} is not a regular file");
+        assert!(
+            std::fs::read_to_string(dir.join(out))
+                .unwrap()
+                .starts_with('#')
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&precious).unwrap(), "kept\n");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| {
+            let name = e.file_name().to_string_lossy().to_string();
+            let kind = e.file_type().unwrap();
+            if name.starts_with(".victim") {
+                assert!(kind.is_symlink());
+            }
+            if name.starts_with(".pipe") {
+                assert!(kind.is_fifo());
+            }
+            name
+        })
+        .collect();
+    names.sort();
+    // The plants, the outputs and nothing else (no temporary left behind).
+    assert_eq!(names.len(), 5, "{names:?}");
+    assert!(
+        !names.iter().any(|n| n.ends_with(".tursiops-partial")),
+        "{names:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A read-only output is refused before the run unless `--force`, and a replaced file
+/// keeps its mode.
+#[test]
+fn a_read_only_output_needs_force_and_a_replaced_file_keeps_its_mode() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("modes");
+    let out = dir.join("run.csv");
+    let path = out.to_str().unwrap();
+    std::fs::write(&out, "old\n").unwrap();
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o444)).unwrap();
+    let (code, _, err) = tursiops(&["simulate", "--duration", "3", "--out", path]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("read-only") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+    let (code, _, err) = tursiops(&["simulate", "--duration", "3", "--out", path, "--force"]);
+    assert_eq!(code, 0, "{err}");
+    let mode = |p: &std::path::Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode(&out), 0o444);
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with('#'));
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
+    let (code, _, err) = tursiops(&["simulate", "--duration", "3", "--out", path]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(mode(&out), 0o640);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An output in a folder that cannot be written is refused before the run, not after it.
+#[test]
+fn an_unwritable_output_folder_is_refused_before_the_run() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("unwritable");
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555)).unwrap();
+    // A user whom permissions do not bind (root) can write there anyway: nothing to test.
+    let probe = locked.join("probe");
+    if std::fs::write(&probe, "").is_ok() {
+        std::fs::remove_file(&probe).unwrap();
+    } else {
+        let out = locked.join("fit.toml");
+        let start = std::time::Instant::now();
+        let (code, _, err) = tursiops(&[
+            "simulate",
+            "--duration",
+            "3000",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("cannot write in folder"), "{err}");
+        // Refused before 3000 s of swimming were simulated.
+        assert!(start.elapsed().as_secs() < 5);
+    }
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o755)).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A signal during the run or the write leaves neither the output nor a temporary file.
 #[test]
 fn a_terminated_run_leaves_no_temporary_file() {
@@ -770,7 +888,11 @@ fn a_terminated_run_leaves_no_temporary_file() {
         std::fs::read_dir(&dir)
             .unwrap()
             .filter_map(Result::ok)
-            .any(|e| e.file_name().to_string_lossy().contains(".tmp"))
+            .any(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .ends_with(".tursiops-partial")
+            })
     };
     while !temporary() && start.elapsed().as_secs() < 60 && child.try_wait().unwrap().is_none() {
         std::thread::sleep(std::time::Duration::from_micros(200));

@@ -27,8 +27,8 @@ pub use error::RobotError;
 pub use geometry::{CollisionShape, GeometrySummary};
 pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics};
 pub use robot::{
-    AddedMass, BodyData, Fluid, Head, Hull, Joint, JointId, JointKind, Link, LinkId, RigidBody,
-    Robot, Side, Surface, SurfaceRole, TailStock,
+    AddedMass, BodyData, Fluid, Head, Hull, Joint, JointId, JointKind, Link, LinkId,
+    MAX_URDF_DEPTH, RigidBody, Robot, Side, Surface, SurfaceRole, TailStock,
 };
 
 /// Three-vector of `f64` (nalgebra), the type of every position, velocity and force here.

@@ -6,6 +6,7 @@ use crate::error::RobotError;
 use crate::{Mat3, Vec3};
 
 mod load;
+pub use load::MAX_URDF_DEPTH;
 mod urdf_fast;
 
 /// Handle of a link: an index into [`Robot::links`], resolved once at load time.

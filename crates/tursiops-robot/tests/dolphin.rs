@@ -177,6 +177,46 @@ fn malformed_urdf_is_an_error_naming_the_file() {
 }
 
 #[test]
+fn a_urdf_nested_to_any_depth_is_refused_without_a_crash() {
+    let urdf = tursiops_robot::DOLPHIN_URDF;
+    let end = urdf.find("</robot>").unwrap();
+    let load = |text: &str| {
+        Robot::from_strs(
+            text,
+            Path::new("deep.urdf"),
+            tursiops_robot::DOLPHIN_HYDRO,
+            Path::new("d.hydro.toml"),
+            "t",
+        )
+    };
+    let limit = tursiops_robot::MAX_URDF_DEPTH;
+    // Closed and unclosed, just past the limit and far past it (15,000 levels, a 105 KB
+    // file, overflowed the parser's stack before the limit).
+    for depth in [limit, 15_000, 100_000] {
+        for closed in [true, false] {
+            let close = if closed {
+                "</x>".repeat(depth)
+            } else {
+                String::new()
+            };
+            let text = format!(
+                "{}{}{close}{}",
+                &urdf[..end],
+                "<x>".repeat(depth),
+                &urdf[end..]
+            );
+            let err = load(&text).unwrap_err().to_string();
+            assert!(
+                err.starts_with("deep.urdf: malformed URDF: elements nested more than 100 deep"),
+                "{depth} {closed}: {err}"
+            );
+        }
+    }
+    // Within the limit the scan lets the file through to the URDF reader.
+    assert!(load(urdf).is_ok());
+}
+
+#[test]
 fn negative_area_is_rejected_with_its_key() {
     let hydro = tursiops_robot::DOLPHIN_HYDRO.replace("area_m2 = 0.083", "area_m2 = -0.083");
     let err = with_hydro(&hydro).unwrap_err();

@@ -17,6 +17,37 @@ use super::{
 };
 use crate::spec::HullSpec;
 
+/// The deepest element nesting a URDF may have. A robot's description needs about six
+/// levels (robot, link, collision, geometry, box) and simulator extensions a few more.
+pub const MAX_URDF_DEPTH: usize = 100;
+
+/// The line of the first element nested deeper than `limit` in `text`, by a streaming
+/// scan that keeps only a counter (no recursion, no allocation per element); `None`
+/// within the limit, or when the text is not well-formed XML (the parsers report that).
+fn nesting_beyond(text: &str, limit: usize) -> Option<usize> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut depth = 0usize;
+    loop {
+        match reader.read_event() {
+            Ok(Event::Start(_)) => {
+                depth += 1;
+                if depth > limit {
+                    let at = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
+                    let line = 1 + text.as_bytes()[..at.min(text.len())]
+                        .iter()
+                        .filter(|&&b| b == b'\n')
+                        .count();
+                    return Some(line);
+                }
+            }
+            Ok(Event::End(_)) => depth = depth.saturating_sub(1),
+            Ok(Event::Eof) | Err(_) => return None,
+            Ok(_) => {}
+        }
+    }
+}
+
 /// The `[hull]` table checked: at least two stations, one width and one height each, x
 /// increasing, sizes finite and not negative, the nose at or ahead of the foremost station,
 /// the tail stock's sizes positive.
@@ -214,6 +245,16 @@ impl Robot {
         hydro_path: &Path,
         source: &str,
     ) -> Result<Robot, RobotError> {
+        // urdf-rs's reader recurses once per nested element: a deep enough file would
+        // overflow the stack, so the nesting is bounded first, by a streaming scan.
+        if let Some(line) = nesting_beyond(urdf, MAX_URDF_DEPTH) {
+            return Err(RobotError::Urdf {
+                path: urdf_path.to_path_buf(),
+                message: format!(
+                    "elements nested more than {MAX_URDF_DEPTH} deep (at line {line}); a URDF needs fewer than ten levels"
+                ),
+            });
+        }
         // The one-pass reader takes the common subset; everything else, errors included,
         // is urdf-rs's.
         let description = match super::urdf_fast::read(urdf) {
