@@ -98,26 +98,26 @@ impl Ladder {
     /// Classical RK4 at these steps.
     #[must_use]
     pub fn rk4(steps: &[f64]) -> Ladder {
-        Ladder::fixed("rk4", IntegratorKind::Rk4, steps)
+        Ladder::fixed(IntegratorKind::Rk4.name(), IntegratorKind::Rk4, steps)
     }
 
     /// Semi-implicit Euler at these steps.
     #[must_use]
     pub fn euler(steps: &[f64]) -> Ladder {
-        Ladder::fixed("euler", IntegratorKind::Euler, steps)
+        Ladder::fixed(IntegratorKind::Euler.name(), IntegratorKind::Euler, steps)
     }
 
     /// The rapier multibody backend at these steps (needs the `rapier` feature).
     #[must_use]
     pub fn rapier(steps: &[f64]) -> Ladder {
-        Ladder::fixed("rapier", IntegratorKind::Rapier, steps)
+        Ladder::fixed(IntegratorKind::Rapier.name(), IntegratorKind::Rapier, steps)
     }
 
     /// Dormand-Prince at these relative tolerances.
     #[must_use]
     pub fn dopri5(rtols: &[f64]) -> Ladder {
         Ladder {
-            name: "dopri5".into(),
+            name: IntegratorKind::DOPRI5.name().into(),
             kind: IntegratorKind::Dopri5 {
                 rtol: 1e-6,
                 atol: 1e-8,

@@ -207,7 +207,7 @@ impl Simulation {
     ) -> Result<Backend<'a, I>, Error> {
         Err(Error::InvalidValue {
             key: "integrator".into(),
-            value: "rapier".into(),
+            value: IntegratorKind::Rapier.name().into(),
             reason: "this build of tursiops has no rapier backend (enable the `rapier` feature)"
                 .into(),
         })

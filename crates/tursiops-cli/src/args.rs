@@ -294,6 +294,25 @@ pub enum IntegratorArg {
     Rapier,
 }
 
+impl IntegratorArg {
+    /// The library's integrator of this flag value (Dormand-Prince at its default
+    /// tolerances; `--rtol` and `--atol` replace them where a command takes them).
+    pub fn kind(self) -> tursiops::IntegratorKind {
+        use tursiops::IntegratorKind;
+        let kind = match self {
+            IntegratorArg::Rk4 => IntegratorKind::Rk4,
+            IntegratorArg::Euler => IntegratorKind::Euler,
+            IntegratorArg::Dopri5 => IntegratorKind::DOPRI5,
+            IntegratorArg::Rapier => IntegratorKind::Rapier,
+        };
+        debug_assert_eq!(
+            Some(kind.name()),
+            self.to_possible_value().as_ref().map(|v| v.get_name())
+        );
+        kind
+    }
+}
+
 /// The minimiser of `calibrate --method`.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum MethodArg {
@@ -408,7 +427,7 @@ pub struct GaitArgs {
     )]
     pub dt_s: f64,
     /// Integrator.
-    #[arg(long, value_enum, default_value = "rk4")]
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Rk4)]
     pub integrator: IntegratorArg,
     /// Relative tolerance of the adaptive integrator (dopri5).
     #[arg(

@@ -201,18 +201,14 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     set("--ramp", a.ramp_s, &mut params.ramp_s, 1.0, true)?;
     positive("--rtol", a.rtol)?;
     positive("--atol", a.atol)?;
-    let (integrator, integrator_name) = match a.integrator {
-        IntegratorArg::Rk4 => (IntegratorKind::Rk4, "rk4"),
-        IntegratorArg::Euler => (IntegratorKind::Euler, "euler"),
-        IntegratorArg::Dopri5 => (
-            IntegratorKind::Dopri5 {
-                rtol: a.rtol,
-                atol: a.atol,
-            },
-            "dopri5",
-        ),
-        IntegratorArg::Rapier => (IntegratorKind::Rapier, "rapier"),
+    let integrator = match a.integrator {
+        IntegratorArg::Dopri5 => IntegratorKind::Dopri5 {
+            rtol: a.rtol,
+            atol: a.atol,
+        },
+        other => other.kind(),
     };
+    let integrator_name = integrator.name();
     let tank = match a.tank {
         None => None,
         Some(_) if integrator != IntegratorKind::Rapier => {

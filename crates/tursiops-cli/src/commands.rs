@@ -8,7 +8,7 @@ use serde_json::json;
 use tursiops::robot::JointKind;
 use tursiops::{SimulationResult, Trajectory};
 
-use crate::args::{BenchArgs, Cli, Command, IntegratorArg, RobotArgs, SimulateArgs, StabilityArgs};
+use crate::args::{BenchArgs, Cli, Command, RobotArgs, SimulateArgs, StabilityArgs};
 use crate::case::{Case, Lists, case, load_model_spec, load_robot};
 use crate::output::{RunRecord, angle_deg, check_output, write_atomic_with};
 
@@ -330,34 +330,15 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         }
         return crate::work_precision::work_precision(&a);
     }
-    let kinds: Vec<(&str, IntegratorKind)> = match a.integrator {
-        None => vec![
-            ("rk4", IntegratorKind::Rk4),
-            ("euler", IntegratorKind::Euler),
-            (
-                "dopri5",
-                IntegratorKind::Dopri5 {
-                    rtol: 1e-8,
-                    atol: 1e-10,
-                },
-            ),
-            ("rapier", IntegratorKind::Rapier),
-        ],
-        Some(IntegratorArg::Rk4) => vec![("rk4", IntegratorKind::Rk4)],
-        Some(IntegratorArg::Euler) => vec![("euler", IntegratorKind::Euler)],
-        Some(IntegratorArg::Dopri5) => vec![(
-            "dopri5",
-            IntegratorKind::Dopri5 {
-                rtol: 1e-8,
-                atol: 1e-10,
-            },
-        )],
-        Some(IntegratorArg::Rapier) => vec![("rapier", IntegratorKind::Rapier)],
+    let kinds: Vec<IntegratorKind> = match a.integrator {
+        None => IntegratorKind::ALL.to_vec(),
+        Some(arg) => vec![arg.kind()],
     };
     let gait = tursiops::work_precision::standard_gait();
     let spec = load_model_spec(&a.model)?;
     let mut rows = Vec::new();
-    for (name, kind) in kinds {
+    for kind in kinds {
+        let name = kind.name();
         // One simulation per integrator, its model built on the simulation's own robot,
         // run `repeat` times (a run does not change it).
         let sim = Simulation::dolphin()?;

@@ -262,6 +262,6 @@ impl Integrator for Dopri5 {
     }
 
     fn name(&self) -> &'static str {
-        "dopri5"
+        crate::IntegratorKind::DOPRI5.name()
     }
 }

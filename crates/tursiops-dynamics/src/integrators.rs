@@ -55,7 +55,7 @@ impl Integrator for Rk4 {
     }
 
     fn name(&self) -> &'static str {
-        "rk4"
+        IntegratorKind::Rk4.name()
     }
 }
 
@@ -89,7 +89,7 @@ impl Integrator for SemiImplicitEuler {
     }
 
     fn name(&self) -> &'static str {
-        "euler"
+        IntegratorKind::Euler.name()
     }
 }
 
@@ -143,6 +143,49 @@ pub enum IntegratorKind {
     /// rigid bodies on multibody joints, first order, fixed step. Run by the facade's
     /// `Simulation` when its `rapier` feature is on; [`integrate`] cannot run it.
     Rapier,
+}
+
+impl IntegratorKind {
+    /// Every integrator, in the order the tool lists them; Dormand-Prince at its default
+    /// tolerances ([`IntegratorKind::DOPRI5`]).
+    ///
+    /// ```
+    /// use tursiops_dynamics::IntegratorKind;
+    /// let names: Vec<&str> = IntegratorKind::ALL.iter().map(|k| k.name()).collect();
+    /// assert_eq!(names, ["rk4", "euler", "dopri5", "rapier"]);
+    /// assert!(IntegratorKind::ALL.iter().all(|k| IntegratorKind::from_name(k.name()).is_some()));
+    /// ```
+    pub const ALL: [IntegratorKind; 4] = [
+        IntegratorKind::Rk4,
+        IntegratorKind::Euler,
+        IntegratorKind::DOPRI5,
+        IntegratorKind::Rapier,
+    ];
+
+    /// Dormand-Prince at the tool's default tolerances (rtol 1e-8, atol 1e-10).
+    pub const DOPRI5: IntegratorKind = IntegratorKind::Dopri5 {
+        rtol: 1e-8,
+        atol: 1e-10,
+    };
+
+    /// The integrator's short name, as the CLI's `--integrator` and every JSON result
+    /// spell it: `rk4`, `euler`, `dopri5` or `rapier`.
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self {
+            IntegratorKind::Rk4 => "rk4",
+            IntegratorKind::Euler => "euler",
+            IntegratorKind::Dopri5 { .. } => "dopri5",
+            IntegratorKind::Rapier => "rapier",
+        }
+    }
+
+    /// The integrator of a short name ([`IntegratorKind::name`]; Dormand-Prince at its
+    /// default tolerances), or `None`.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<IntegratorKind> {
+        IntegratorKind::ALL.into_iter().find(|k| k.name() == name)
+    }
 }
 
 /// The speed (any body-frame velocity component) beyond which a state has diverged, m/s.
