@@ -101,3 +101,45 @@ fn a_vertical_fin_aft_makes_straight_swimming_stable() {
         .metrics;
     assert!(m.yaw_rate_rad_s.abs() < 1e-3, "kick did not decay: {m:?}");
 }
+
+/// `models/hull.toml` (the consistent hull) is directionally stable, and a kicked straight
+/// run decays at the rate of the linearisation's slowest eigenvalue.
+#[test]
+fn the_hull_models_kick_decays_at_its_slowest_eigenvalue() {
+    let robot = tursiops::Robot::dolphin().unwrap();
+    let spec = tursiops::ModelSpec::load(concat!(env!("CARGO_MANIFEST_DIR"), "/models/hull.toml"))
+        .unwrap();
+    let sim = || {
+        Simulation::new(robot.clone(), Box::new(spec.build(&robot).unwrap()))
+            .dynamics(tursiops::DynamicsOptions {
+                munk_moment: true,
+                planar: true,
+            })
+            .dt_s(2e-3)
+    };
+    let s = sim().duration_s(60.0).stability().unwrap();
+    assert!(s.stable && s.criterion > 0.0, "{:?}", s.eigenvalues);
+    let slowest = s
+        .eigenvalues
+        .iter()
+        .map(|z| z[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let run = sim()
+        .initial_twist([s.equilibrium[0], 0.0, 0.0, 0.0, 0.0, 0.02])
+        .duration_s(40.0)
+        .run()
+        .unwrap();
+    let (t, r) = (&run.trajectory.t_s, &run.trajectory.r_rad_s);
+    // At whole gait cycles, once the faster modes (-0.44 and -1.39 1/s) have died away.
+    let at = |time: f64| r[t.iter().position(|&x| x >= time - 1e-9).unwrap()];
+    let (early, late) = (at(15.0), at(35.0));
+    assert!(
+        early > 0.0 && late > 0.0 && late < early,
+        "{early} then {late}"
+    );
+    let rate = (late / early).ln() / 20.0;
+    assert!(
+        (rate - slowest).abs() < 0.1 * slowest.abs(),
+        "the kick decays at {rate} 1/s, the slowest eigenvalue is {slowest}"
+    );
+}

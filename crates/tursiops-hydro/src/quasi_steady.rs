@@ -6,7 +6,7 @@
 use tursiops_fastmath::{exp_non_positive, pow_three_fifths};
 use tursiops_robot::{ElementKinematics, Robot, Side, Surface, SurfaceRole, Vec3};
 
-use crate::model::{FinMotion, ForceInput, ForceModel, Wrench};
+use crate::model::{BodyState, FinMotion, ForceInput, ForceModel, Wrench};
 
 /// How a fin's pressure force depends on its angle of attack.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -385,7 +385,7 @@ impl QuasiSteady {
     // call's prologue and its results through memory cost tens of instructions
     // (callgrind).
     #[inline(always)]
-    fn fin(
+    fn fin<const FRICTION: bool>(
         &self,
         surface: &Surface,
         c: &ElementConstants,
@@ -486,18 +486,58 @@ impl QuasiSteady {
         } else {
             Vec3::zeros()
         };
+        let mut drag = drag + induced;
         // Skin friction of both faces against the spanwise flow.
-        let friction = if self.skin_friction_coefficient > 0.0 {
+        if FRICTION && self.skin_friction_coefficient > 0.0 {
             let vs = k.span.dot(&v);
-            k.span * (-2.0 * c.half_rho_area * self.skin_friction_coefficient * vs.abs() * vs)
-        } else {
-            Vec3::zeros()
-        };
+            let factor = -2.0 * c.half_rho_area * self.skin_friction_coefficient * vs.abs();
+            drag += k.span * (factor * vs);
+        }
         FinForces {
             lift,
-            drag: drag + induced + friction,
+            drag,
             pressure,
         }
+    }
+
+    /// The lift, drag and pressure wrenches of one fin in [`QuasiSteady::blade_elements`]
+    /// strips across its span (with `SPLIT` false, the total in the first).
+    #[inline(always)]
+    fn blade_elements<const SPLIT: bool>(
+        &self,
+        surface: &Surface,
+        c: &ElementConstants,
+        k: &ElementKinematics,
+        body: &BodyState,
+        circulation: Circulation,
+        inv_e: f64,
+    ) -> [Wrench; 3] {
+        let n = self.blade_elements;
+        let inv_n = 1.0 / n as f64;
+        let strip = ElementConstants {
+            drag: c.drag * inv_n,
+            half_rho_area: c.half_rho_area * inv_n,
+            ..*c
+        };
+        let mut out = [Wrench::zero(); 3];
+        for j in 0..n {
+            let offset = k.span * (c.span * ((j as f64 + 0.5) * inv_n - 0.5));
+            let kj = ElementKinematics {
+                position_m: k.position_m + offset,
+                velocity_m_s: k.velocity_m_s + k.angular_velocity_rad_s.cross(&offset),
+                ..*k
+            };
+            let v = body.point_velocity(&kj.position_m, &kj.velocity_m_s);
+            let f = self.fin::<true>(surface, &strip, &kj, v, circulation, inv_e);
+            if SPLIT {
+                out[0] += Wrench::at_point(f.lift, kj.position_m);
+                out[1] += Wrench::at_point(f.drag, kj.position_m);
+                out[2] += Wrench::at_point(f.pressure, kj.position_m);
+            } else {
+                out[0] += Wrench::at_point(f.lift + f.drag + f.pressure, kj.position_m);
+            }
+        }
+        out
     }
 
     /// Whether the pectoral fins' circulation lags at the beat frequency
@@ -587,6 +627,34 @@ impl QuasiSteady {
         input: &ForceInput<'_>,
         sink: &mut impl FnMut(&'static str, Wrench),
     ) {
+        // Decided once per evaluation, so that the whole-fin loop is compiled without the
+        // strips' and the friction's branches, and their loop out of line.
+        if self.blade_elements > 1 || self.skin_friction_coefficient > 0.0 {
+            self.evaluate_in_strips::<SPLIT>(input, sink);
+        } else {
+            self.evaluate_fins::<SPLIT, false>(input, sink);
+        }
+    }
+
+    /// [`QuasiSteady::evaluate`] with the fins in blade elements (one for a whole fin)
+    /// and their faces' skin friction.
+    #[inline(never)]
+    fn evaluate_in_strips<const SPLIT: bool>(
+        &self,
+        input: &ForceInput<'_>,
+        sink: &mut impl FnMut(&'static str, Wrench),
+    ) {
+        self.evaluate_fins::<SPLIT, true>(input, sink);
+    }
+
+    /// [`QuasiSteady::evaluate`] with the fins whole at their centroids, or (`STRIPS`) in
+    /// blade elements with skin friction.
+    #[inline(always)]
+    fn evaluate_fins<const SPLIT: bool, const STRIPS: bool>(
+        &self,
+        input: &ForceInput<'_>,
+        sink: &mut impl FnMut(&'static str, Wrench),
+    ) {
         let robot = input.robot;
         let rho = robot.fluid().density_kg_m3;
         let nu = robot.fluid().kinematic_viscosity_m2_s;
@@ -642,34 +710,10 @@ impl QuasiSteady {
                 lag,
             };
             let r = k.position_m;
-            if self.blade_elements > 1 {
+            if STRIPS {
                 // Blade elements: the fin in strips across its span (see `blade_elements`).
-                let n = self.blade_elements;
-                let inv_n = 1.0 / n as f64;
-                let strip = ElementConstants {
-                    drag: c.drag * inv_n,
-                    half_rho_area: c.half_rho_area * inv_n,
-                    ..*c
-                };
-                let (mut lift, mut drag, mut pressure) =
-                    (Wrench::zero(), Wrench::zero(), Wrench::zero());
-                for j in 0..n {
-                    let offset = k.span * (c.span * ((j as f64 + 0.5) * inv_n - 0.5));
-                    let kj = ElementKinematics {
-                        position_m: r + offset,
-                        velocity_m_s: k.velocity_m_s + k.angular_velocity_rad_s.cross(&offset),
-                        ..*k
-                    };
-                    let v = body.point_velocity(&kj.position_m, &kj.velocity_m_s);
-                    let f = self.fin(surface, &strip, &kj, v, circulation, inv_e);
-                    if SPLIT {
-                        lift += Wrench::at_point(f.lift, kj.position_m);
-                        drag += Wrench::at_point(f.drag, kj.position_m);
-                        pressure += Wrench::at_point(f.pressure, kj.position_m);
-                    } else {
-                        lift += Wrench::at_point(f.lift + f.drag + f.pressure, kj.position_m);
-                    }
-                }
+                let [lift, drag, pressure] =
+                    self.blade_elements::<SPLIT>(surface, c, k, body, circulation, inv_e);
                 if pectoral && added_mass {
                     let m = FinMotion::of(body, k);
                     let u = m.velocity.dot(&k.chord);
@@ -692,7 +736,7 @@ impl QuasiSteady {
                 }
                 continue;
             }
-            let f = self.fin(surface, c, k, v, circulation, inv_e);
+            let f = self.fin::<false>(surface, c, k, v, circulation, inv_e);
             // The pectoral fins' added mass (see `fin_added_mass`).
             if pectoral && added_mass {
                 let m = FinMotion::of(body, k);
