@@ -90,6 +90,71 @@ pub struct Reference {
     pub peers: Vec<toml::Table>,
 }
 
+/// A pattern label a point or series may carry: `I`, `II`, `III` or `IV` (as the CLI's
+/// `--pattern` spells them).
+fn check_pattern(label: &str) -> Result<(), &'static str> {
+    match label {
+        "I" | "II" | "III" | "IV" => Ok(()),
+        _ => Err("must be I, II, III or IV"),
+    }
+}
+
+/// A measured or reported value: finite and, because a relative error divides by it, not
+/// zero; a radius positive.
+fn check_measured(key: &str, v: f64) -> Result<(), &'static str> {
+    if !v.is_finite() {
+        Err("must be finite")
+    } else if key == "radius_m" && v <= 0.0 {
+        Err("a radius must be positive")
+    } else if v == 0.0 {
+        Err("must not be zero: the relative error divides by it")
+    } else {
+        Ok(())
+    }
+}
+
+/// A gait setting of a point or series: a frequency positive, a head offset within
+/// +-90 deg, both finite.
+fn check_setting(key: &str, v: f64) -> Result<(), &'static str> {
+    if !v.is_finite() {
+        Err("must be finite")
+    } else if key == "pectoral_frequency_hz" && v <= 0.0 {
+        Err("a frequency must be positive")
+    } else if key == "head_offset_deg" && v.abs() > 90.0 {
+        Err("a head offset must be within -90..90 deg")
+    } else {
+        Ok(())
+    }
+}
+
+/// A point's checks; on failure the key (`.name`, empty for the point as a whole), the
+/// value and the reason.
+fn check_point(p: &Point) -> Result<(), (String, String, &'static str)> {
+    check_pattern(&p.pattern).map_err(|r| (".pattern".to_string(), p.pattern.clone(), r))?;
+    for (k, v) in [
+        ("pectoral_frequency_hz", p.pectoral_frequency_hz),
+        ("head_offset_deg", p.head_offset_deg),
+    ] {
+        check_setting(k, v).map_err(|r| (format!(".{k}"), format!("{v}"), r))?;
+    }
+    if p.radius_m.is_none() && p.yaw_rate_rad_s.is_none() {
+        return Err((
+            String::new(),
+            "-".into(),
+            "a point needs radius_m or yaw_rate_rad_s",
+        ));
+    }
+    for (k, v) in [
+        ("radius_m", p.radius_m),
+        ("yaw_rate_rad_s", p.yaw_rate_rad_s),
+    ] {
+        if let Some(v) = v {
+            check_measured(k, v).map_err(|r| (format!(".{k}"), format!("{v}"), r))?;
+        }
+    }
+    Ok(())
+}
+
 impl Reference {
     /// Parses a reference or measurement file's text; `path` labels errors. A file with
     /// neither series nor points, or a series with no values, is an error.
@@ -102,7 +167,7 @@ impl Reference {
         let r: Reference = toml::from_str(text).map_err(|e| Error::InvalidValue {
             key: path.display().to_string(),
             value: "(file)".into(),
-            reason: e.to_string().replace('\n', " ").trim().to_string(),
+            reason: tursiops::robot::toml_message(Some(text), &e),
         })?;
         if r.series.is_empty() && r.point.is_empty() {
             return Err(bad(
@@ -147,15 +212,47 @@ impl Reference {
                     "must be finite",
                 ));
             }
+            check_pattern(&s.pattern)
+                .map_err(|reason| bad(format!("series[{i}].pattern"), s.pattern.clone(), reason))?;
+            for (k, range) in [
+                ("yaw_rate_rad_s", s.yaw_rate_rad_s),
+                ("radius_m", s.radius_m),
+            ] {
+                if range.min > range.max {
+                    return Err(bad(
+                        format!("series[{i}].{k}"),
+                        format!("min {} > max {}", range.min, range.max),
+                        "min must not exceed max",
+                    ));
+                }
+                for (end, v) in [("min", range.min), ("max", range.max)] {
+                    check_measured(k, v).map_err(|reason| {
+                        bad(format!("series[{i}].{k}.{end}"), format!("{v}"), reason)
+                    })?;
+                }
+            }
+            let setting = if s.sweep == "head_offset_deg" {
+                "head_offset_deg"
+            } else {
+                "pectoral_frequency_hz"
+            };
+            for &v in &s.values {
+                check_setting(setting, v)
+                    .map_err(|reason| bad(format!("series[{i}].values"), format!("{v}"), reason))?;
+            }
+            for (k, v) in [
+                ("pectoral_frequency_hz", s.pectoral_frequency_hz),
+                ("head_offset_deg", s.head_offset_deg),
+            ] {
+                if let Some(v) = v {
+                    check_setting(k, v).map_err(|reason| {
+                        bad(format!("series[{i}].{k}"), format!("{v}"), reason)
+                    })?;
+                }
+            }
         }
         for (i, p) in r.point.iter().enumerate() {
-            if p.radius_m.is_none() && p.yaw_rate_rad_s.is_none() {
-                return Err(bad(
-                    format!("point[{i}]"),
-                    "-".into(),
-                    "a point needs radius_m or yaw_rate_rad_s",
-                ));
-            }
+            check_point(p).map_err(|(k, v, reason)| bad(format!("point[{i}]{k}"), v, reason))?;
         }
         Ok(r)
     }
@@ -246,14 +343,14 @@ impl Reference {
                     _ => p.yaw_rate_rad_s = Some(v),
                 }
             }
-            if p.radius_m.is_none() && p.yaw_rate_rad_s.is_none() {
-                return Err(bad(
-                    n + 1,
-                    "row",
-                    line,
-                    "a point needs radius_m or yaw_rate_rad_s",
-                ));
-            }
+            check_point(&p).map_err(|(k, v, reason)| {
+                let key = k.trim_start_matches('.');
+                if key.is_empty() {
+                    bad(n + 1, "row", line, reason)
+                } else {
+                    bad(n + 1, key, &v, reason)
+                }
+            })?;
             point.push(p);
         }
         if point.is_empty() {

@@ -178,9 +178,53 @@ pub struct FileCase {
 /// TOML with one `[[case]]` table per case holding the same keys. Each case's keys
 /// replace those of `base`; the file is parsed whole before anything runs.
 pub fn read_cases(path: &Path, base: GaitParams) -> anyhow::Result<Vec<FileCase>> {
+    count_cases(path)?;
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read", path.display()))?;
     parse_cases(&text, path, base)
+}
+
+/// Refuses a `--cases` file of more than [`MAX_CASES`] cases while streaming through it
+/// line by line, before the file is held in memory or any case is built: data rows of a
+/// CSV file (after the header, blank and `#` lines aside), `[[case]]` headers of a TOML
+/// file.
+fn count_cases(path: &Path) -> anyhow::Result<()> {
+    use std::io::BufRead;
+    let file =
+        std::fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let csv = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = Vec::new();
+    let (mut lines, mut cases) = (0usize, 0usize);
+    loop {
+        line.clear();
+        let n = reader
+            .read_until(b'\n', &mut line)
+            .with_context(|| format!("{}: cannot read", path.display()))?;
+        if n == 0 {
+            break;
+        }
+        let text = line.trim_ascii();
+        let counts = if csv {
+            !text.is_empty() && !text.starts_with(b"#") && {
+                lines += 1;
+                lines > 1
+            }
+        } else {
+            // `[[case]]`, `[[ case ]]`, ...
+            let mut header = text.iter().filter(|b| !b.is_ascii_whitespace());
+            b"[[case]]".iter().all(|c| header.next() == Some(c))
+        };
+        if counts {
+            cases += 1;
+            if cases > MAX_CASES {
+                bail!("{}: more than {MAX_CASES} cases", path.display());
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Parses a `--cases` file's text; the extension of `path` gives the format, and `path`
@@ -276,7 +320,7 @@ fn toml_tables(text: &str, path: &Path) -> anyhow::Result<Vec<(String, toml::Tab
         anyhow::anyhow!(
             "{}: {}",
             path.display(),
-            e.to_string().replace('\n', " ").trim()
+            tursiops::robot::toml_message(Some(text), &e)
         )
     })?;
     if let Some(k) = doc.keys().find(|k| *k != "case") {

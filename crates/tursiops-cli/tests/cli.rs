@@ -1192,3 +1192,44 @@ fn recorded_columns_reach_the_csv_and_control_runs_on_rapier_in_the_tank() {
     assert!(r["heading_error_deg"].as_f64().unwrap().abs() < 10.0, "{r}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A `--cases` file one case over the limit is refused by a streaming count, before it is
+/// read whole or any case is built (CSV rows and TOML `[[case]]` headers, spaced or not).
+#[test]
+fn a_cases_file_over_the_limit_is_refused_before_it_is_read() {
+    let dir = scratch("many-cases");
+    let csv = dir.join("many.csv");
+    let toml = dir.join("many.toml");
+    let n = 1_000_001; // one over the limit (MAX_CASES)
+    std::fs::write(
+        &csv,
+        format!("# comment\nhead_offset_deg\n{}", "20\n".repeat(n)),
+    )
+    .unwrap();
+    std::fs::write(&toml, "[[ case ]]\nhead_offset_deg = 20\n".repeat(n)).unwrap();
+    for file in [&csv, &toml] {
+        let (code, _, err) = tursiops(&[
+            "sweep",
+            "--pattern",
+            "III",
+            "--cases",
+            file.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("more than 1000000 cases"), "{err}");
+    }
+    // At the limit the count lets the file through (its cases then run; one is enough to
+    // show it).
+    std::fs::write(&csv, "head_offset_deg\n20\n").unwrap();
+    let (code, _, err) = tursiops(&[
+        "sweep",
+        "--pattern",
+        "III",
+        "--cases",
+        csv.to_str().unwrap(),
+        "--duration",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -95,8 +95,8 @@ fn model_defaults() -> Result<GaitParams, GaitError> {
         path: path.display().to_string(),
         message,
     };
-    let table: toml::Table =
-        toml::from_str(DEFAULT_MODEL).map_err(|e| bad(e.to_string().replace('\n', " ")))?;
+    let table: toml::Table = toml::from_str(DEFAULT_MODEL)
+        .map_err(|e| bad(tursiops_robot::toml_message(Some(DEFAULT_MODEL), &e)))?;
     let gait = table
         .get("gait_defaults")
         .and_then(|g| g.as_table())

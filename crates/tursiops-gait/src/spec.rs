@@ -75,7 +75,7 @@ impl GaitSpec {
     ) -> Result<GaitSpec, GaitError> {
         let file: GaitFile = toml::from_str(text).map_err(|e| GaitError::File {
             path: path.display().to_string(),
-            message: e.to_string().replace('\n', " ").trim().to_string(),
+            message: tursiops_robot::toml_message(Some(text), &e),
         })?;
         GaitSpec::from_file(file, base)
     }
@@ -92,7 +92,7 @@ impl GaitSpec {
                 .try_into()
                 .map_err(|e: toml::de::Error| GaitError::File {
                     path: path.display().to_string(),
-                    message: e.to_string().replace('\n', " ").trim().to_string(),
+                    message: tursiops_robot::toml_message(None, &e),
                 })?;
         GaitSpec::from_file(file, base)
     }

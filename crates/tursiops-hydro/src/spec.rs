@@ -77,6 +77,22 @@ pub enum ComponentSpec {
     Hull(HullSpec),
 }
 
+impl ComponentSpec {
+    /// The component's `type` as a model file spells it.
+    #[must_use]
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ComponentSpec::QuasiSteady(_) => "quasi-steady",
+            ComponentSpec::Hydrostatics(_) => "hydrostatics",
+            ComponentSpec::Resistive(_) => "resistive",
+            ComponentSpec::Lighthill(_) => "lighthill",
+            ComponentSpec::MunkRelief(_) => "munk-relief",
+            ComponentSpec::UnsteadyFoil(_) => "unsteady-foil",
+            ComponentSpec::Hull(_) => "hull",
+        }
+    }
+}
+
 /// Keys of a `type = "hull"` component (see `docs/MODEL.md`, "The hull").
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -291,13 +307,64 @@ impl ModelSpec {
     pub fn from_toml(text: &str, path: &Path) -> Result<ModelSpec, HydroError> {
         let parse_error = |e: toml::de::Error| HydroError::Parse {
             path: path.to_path_buf(),
-            message: e.to_string().replace('\n', " ").trim().to_string(),
+            message: tursiops_robot::toml_message(Some(text), &e),
         };
         let raw: toml::Table = toml::from_str(text).map_err(parse_error)?;
         let mut spec: ModelSpec = toml::from_str(text).map_err(parse_error)?;
         spec.path = path.to_path_buf();
         spec.raw = raw;
+        spec.check_components()?;
         Ok(spec)
+    }
+
+    /// The most components a model file may have.
+    pub const MAX_COMPONENTS: usize = 32;
+
+    /// A model file's components: at least one, at most [`ModelSpec::MAX_COMPONENTS`], and
+    /// each type but `resistive` (which may cover different elements twice) at most once:
+    /// a second one would count the same forces twice.
+    fn check_components(&self) -> Result<(), HydroError> {
+        let n = self.components.len();
+        if n == 0 {
+            return Err(self.invalid_text(
+                "component",
+                "none",
+                "a model file needs at least one [[component]] (`--model none` runs without fluid forces)",
+            ));
+        }
+        if n > Self::MAX_COMPONENTS {
+            return Err(self.invalid_text(
+                "component",
+                &n.to_string(),
+                &format!("at most {} components", Self::MAX_COMPONENTS),
+            ));
+        }
+        for (j, c) in self.components.iter().enumerate() {
+            let name = c.type_name();
+            if name == "resistive" {
+                continue;
+            }
+            if let Some(i) = self.components[..j]
+                .iter()
+                .position(|e| e.type_name() == name)
+            {
+                return Err(self.invalid_text(
+                    &format!("component[{j}].type"),
+                    name,
+                    &format!("component[{i}] is already `{name}`: a second one would count its forces twice"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn invalid_text(&self, key: &str, value: &str, reason: &str) -> HydroError {
+        HydroError::InvalidValue {
+            path: self.path.clone(),
+            key: key.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+        }
     }
 
     /// Reads and parses a model file.

@@ -70,3 +70,50 @@ pub enum RobotError {
         message: String,
     },
 }
+
+/// The longest TOML message [`toml_message`] keeps, in characters.
+const MAX_TOML_MESSAGE: usize = 400;
+
+/// A TOML error on one line, as every loader of tursiops reports it: `line L, column C:
+/// what is wrong` when the error has a place in `text`, else what is wrong; no excerpt
+/// of the file (which may be a 200 KB line), control characters escaped, at most a few
+/// hundred characters.
+///
+/// ```
+/// let text = "name = \"x\"\ndescription = 5\n";
+/// let e = toml::from_str::<toml::Table>("a = [[[").unwrap_err();
+/// let one = tursiops_robot::toml_message(Some("a = [[["), &e);
+/// assert!(one.starts_with("line 1, column "), "{one}");
+/// assert!(!one.contains('\n'));
+/// # let _ = text;
+/// ```
+#[must_use]
+pub fn toml_message(text: Option<&str>, e: &toml::de::Error) -> String {
+    let what: String = e
+        .message()
+        .trim()
+        .chars()
+        .flat_map(|c| {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect();
+    let what = match what.char_indices().nth(MAX_TOML_MESSAGE) {
+        Some((cut, _)) => format!("{}...", &what[..cut]),
+        None => what,
+    };
+    match (text, e.span()) {
+        (Some(text), Some(span)) => {
+            let start = span.start.min(text.len());
+            let before = text.get(..start).unwrap_or(text);
+            let line = 1 + before.matches('\n').count();
+            let column = 1 + before.rsplit('\n').next().map_or(0, |l| l.chars().count());
+            format!("line {line}, column {column}: {what}")
+        }
+        _ => what,
+    }
+}

@@ -1,7 +1,7 @@
 //! Loading a robot: the URDF and its hydro annotations, parsed, validated together and
 //! resolved to typed handles.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -215,7 +215,7 @@ impl Robot {
             let text = read(path)?;
             let file: HydroFile = toml::from_str(&text).map_err(|e| RobotError::Toml {
                 path: path.to_path_buf(),
-                message: e.to_string().replace('\n', " ").trim().to_string(),
+                message: crate::toml_message(Some(&text), &e),
             })?;
             let urdf = file.urdf.ok_or_else(|| RobotError::Toml {
                 path: path.to_path_buf(),
@@ -268,7 +268,7 @@ impl Robot {
         };
         let file: HydroFile = toml::from_str(hydro).map_err(|e| RobotError::Toml {
             path: hydro_path.to_path_buf(),
-            message: e.to_string().replace('\n', " ").trim().to_string(),
+            message: crate::toml_message(Some(hydro), &e),
         })?;
         let robot_name = description.name.to_string();
         let (links, joints) = build_tree(description, urdf_path)?;
@@ -354,6 +354,16 @@ impl Robot {
                     "span_axis must be perpendicular to normal (this is their dot product)",
                 ));
             }
+            if let Some(j) = file.surface[..i].iter().position(|o| o.link == s.link) {
+                return Err(RobotError::InvalidValue {
+                    path: hp.to_path_buf(),
+                    key: k("link"),
+                    value: s.link.clone(),
+                    reason: format!(
+                        "surface[{j}] is already on this link: one surface per link (a fin of two plates is two links)"
+                    ),
+                });
+            }
             surfaces.push(Surface {
                 link: find(&k("link"), &s.link)?,
                 role: match s.role {
@@ -374,6 +384,28 @@ impl Robot {
                 aspect_ratio: positive(hp, &k("aspect_ratio"), s.aspect_ratio)?,
                 reynolds_length_m: positive(hp, &k("reynolds_length_m"), s.reynolds_length_m)?,
             });
+        }
+        // A caudal fin no joint can move would leave the robot without its propulsor.
+        for (i, sf) in surfaces.iter().enumerate() {
+            if sf.role != SurfaceRole::Caudal {
+                continue;
+            }
+            let mut link = sf.link;
+            let mut movable = false;
+            while let Some(j) = links[link.0].parent_joint {
+                movable |= joints[j.0].kind != JointKind::Fixed;
+                link = joints[j.0].parent;
+            }
+            if !movable {
+                return Err(RobotError::InvalidValue {
+                    path: hp.to_path_buf(),
+                    key: format!("surface[{i}].link"),
+                    value: file.surface[i].link.clone(),
+                    reason: format!(
+                        "the caudal fin's link is moved by no revolute or continuous joint in {urdf_name}: the robot could not swim"
+                    ),
+                });
+            }
         }
         let mut servo_lag_s = vec![0.0; joints.len()];
         for (i, sv) in file.servo.iter().enumerate() {
@@ -444,6 +476,50 @@ impl Robot {
     }
 }
 
+/// The first size of a collision shape that is not finite and positive, or `None` (a
+/// mesh's scale is the mesh's business: meshes are not used).
+fn bad_size(geometry: &urdf_rs::Geometry) -> Option<(&'static str, f64)> {
+    let sizes: Vec<(&'static str, f64)> = match geometry {
+        urdf_rs::Geometry::Box { size } => {
+            vec![
+                ("box x", size.0[0]),
+                ("box y", size.0[1]),
+                ("box z", size.0[2]),
+            ]
+        }
+        urdf_rs::Geometry::Sphere { radius } => vec![("sphere radius", *radius)],
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            vec![("cylinder radius", *radius), ("cylinder length", *length)]
+        }
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            vec![("capsule radius", *radius), ("capsule length", *length)]
+        }
+        urdf_rs::Geometry::Mesh { .. } => Vec::new(),
+    };
+    sizes
+        .into_iter()
+        .find(|&(_, v)| !(v.is_finite() && v > 0.0))
+}
+
+/// Why an inertia tensor no body can have is not physical, or `None`: a rigid body's
+/// tensor about any point is positive semi-definite and its principal moments satisfy the
+/// triangle inequalities (each at most the sum of the other two). A 1e-9 kg m^2 slack
+/// lets the tiny placeholder inertias of massless joint links through.
+fn unrealisable(inertia: &Mat3) -> Option<&'static str> {
+    let eig = inertia.symmetric_eigenvalues();
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    let slack = 1e-9 + 1e-9 * (a.abs() + b.abs() + c.abs());
+    if a < -slack || b < -slack || c < -slack {
+        return Some("not positive semi-definite: no mass distribution has it");
+    }
+    if a > b + c + slack || b > a + c + slack || c > a + b + slack {
+        return Some(
+            "a principal moment exceeds the sum of the other two: no mass distribution has it",
+        );
+    }
+    None
+}
+
 fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joint>), RobotError> {
     let structure = |message: String| RobotError::Structure {
         path: path.to_path_buf(),
@@ -458,6 +534,13 @@ fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joi
             return Err(structure(format!("link `{}` is defined twice", l.name)));
         }
     }
+    let mut joint_names: HashSet<&str> = HashSet::with_capacity(robot.joints.len());
+    for j in &robot.joints {
+        if !joint_names.insert(j.name.as_ref()) {
+            return Err(structure(format!("joint `{}` is defined twice", j.name)));
+        }
+    }
+    drop(joint_names);
     // The parent and child link of every joint (each name looked up once), and the parent
     // joint of every URDF link.
     let mut ends: Vec<(usize, usize)> = Vec::with_capacity(robot.joints.len());
@@ -562,6 +645,17 @@ fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joi
                 return Err(invalid(path, key(name), v, "must be finite"));
             }
         }
+        if let Some(reason) = unrealisable(&inertia) {
+            return Err(RobotError::InvalidValue {
+                path: path.to_path_buf(),
+                key: key("inertia"),
+                value: format!(
+                    "ixx {} iyy {} izz {} ixy {} ixz {} iyz {}",
+                    i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz
+                ),
+                reason: reason.into(),
+            });
+        }
         let origin = pose(&l.inertial.origin);
         for (name, v) in l.inertial.origin.xyz.0.iter().zip(["x", "y", "z"]) {
             if !name.is_finite() {
@@ -641,6 +735,16 @@ fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joi
                 origin: pose(&j.origin),
                 axis: Unit::new_normalize(axis),
             });
+        }
+        for (_, geometry) in &l.collision {
+            if let Some((what, v)) = bad_size(geometry) {
+                return Err(invalid(
+                    path,
+                    key(&format!("collision {what}")),
+                    v,
+                    "must be finite and positive",
+                ));
+            }
         }
         links.push(Link {
             name: std::mem::take(&mut l.name).into_owned(),
