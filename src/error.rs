@@ -35,4 +35,12 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
+    /// A streamed row could not be written (see [`crate::Stepper::stream`]).
+    #[error("writing the recorded rows at t = {t_s} s: {source}")]
+    Output {
+        /// The time of the first row that failed, s.
+        t_s: f64,
+        /// What the writer said.
+        source: std::io::Error,
+    },
 }

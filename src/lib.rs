@@ -104,8 +104,8 @@ pub mod work_precision;
 pub use error::Error;
 pub use simulation::{
     ClipCounts, ComponentDerivatives, ComponentMean, DEFAULT_CONTROL_RATE_HZ, Explanation,
-    ForceColumn, MAX_RECORDED_ROWS, MAX_STEPS, Record, Simulation, SimulationResult, Stability,
-    Stepper, Trajectory, simulation_size,
+    ForceColumn, MAX_RECORDED_ROWS, MAX_STEPS, Record, RecordedRow, RowSink, Simulation,
+    SimulationResult, Stability, Stepper, Trajectory, simulation_size,
 };
 
 pub use tursiops_dynamics as dynamics;

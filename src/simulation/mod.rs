@@ -13,7 +13,7 @@ mod stability;
 mod stepper;
 pub use explain::{ComponentMean, Explanation};
 pub use stability::{ComponentDerivatives, Stability};
-pub use stepper::{ClipCounts, Stepper};
+pub use stepper::{ClipCounts, RecordedRow, RowSink, Stepper};
 
 /// A recorded trajectory, one row per recorded step (columns as vectors).
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -82,7 +82,7 @@ pub struct Stepper<'a, I: Integrator = Rk4> {
     control_every: usize,
     commands: Commands,
     joints: Vec<JointMotion>,
-    recorder: Recorder,
+    recorder: Recorder<'a>,
     evaluations: u64,
     clipped: ClipCounts,
     /// The output interval of Dormand-Prince, s (`dt * every`).
@@ -171,6 +171,9 @@ impl Simulation {
                 dynamics,
                 motions: vec![JointMotion::default(); n_joints],
                 kinematics: Kinematics::new(&self.robot),
+                sink: None,
+                sink_error: None,
+                forces: Vec::new(),
             },
             evaluations: 0,
             clipped: ClipCounts::default(),
@@ -419,6 +422,46 @@ impl<'a, I: Integrator> Stepper<'a, I> {
         self.sim.model.for_each_component(&input, sink);
     }
 
+    /// Streams the recorded rows: from now on each row goes to `sink` as it is made, with
+    /// the columns [`Record`] asks for, and the trajectory keeps only the path,
+    /// velocities and energy (what the metrics need), so that a long run's memory does
+    /// not grow with the record's width. The start row is handed over at once.
+    /// [`finish`](Stepper::finish) reports the sink's first failure.
+    ///
+    /// ```
+    /// use tursiops::{Record, Simulation};
+    /// let sim = Simulation::dolphin()?.duration_s(2.0).record(Record { forces: true, ..Record::default() });
+    /// let mut rows = 0;
+    /// let mut run = sim.start()?;
+    /// run.stream(Box::new(|row| {
+    ///     assert!(!row.forces.is_empty());
+    ///     rows += 1;
+    ///     Ok(())
+    /// }))?;
+    /// run.run(&mut ())?;
+    /// let result = run.finish()?;
+    /// assert!(result.trajectory.forces.is_empty());
+    /// # drop(result);
+    /// # Ok::<(), tursiops::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] once the run has taken a step.
+    pub fn stream(&mut self, sink: RowSink<'a>) -> Result<(), Error> {
+        if self.n > 0 {
+            return Err(Error::InvalidValue {
+                key: "stream".into(),
+                value: format!("at step {}", self.n),
+                reason: "rows stream from the start: call it before the first step".into(),
+            });
+        }
+        self.recorder.sink = Some(sink);
+        self.recorder.sink_error = None;
+        self.recorder.trajectory.clear();
+        self.record_start();
+        Ok(())
+    }
+
     /// The gait's cycle, s (the metrics' averaging window).
     #[must_use]
     pub fn period_s(&self) -> f64 {
@@ -437,6 +480,9 @@ impl<'a, I: Integrator> Stepper<'a, I> {
     /// # Errors
     /// [`Error::Metrics`] when the path is too short for the metrics.
     pub fn finish(mut self) -> Result<SimulationResult, Error> {
+        if let Some((t_s, source)) = self.recorder.sink_error.take() {
+            return Err(Error::Output { t_s, source });
+        }
         let traj = std::mem::take(&mut self.recorder.trajectory);
         self.result_of(traj)
     }
@@ -681,8 +727,40 @@ fn fixed<I: Integrator + ?Sized>(
     Ok(())
 }
 
+/// One recorded row as a streaming run hands it out ([`Stepper::stream`]): the path,
+/// velocities and energy, and the columns [`Record`] asks for.
+#[derive(Clone, Copy, Debug)]
+pub struct RecordedRow<'r> {
+    /// Time, s.
+    pub t_s: f64,
+    /// World position of the centre of mass, m.
+    pub position_m: [f64; 3],
+    /// Heading, rad, in (-pi, pi].
+    pub yaw_rad: f64,
+    /// Body-frame surge and sway velocities, m/s, and yaw rate, rad/s.
+    pub u_m_s: f64,
+    /// Body-frame sway velocity, m/s.
+    pub v_m_s: f64,
+    /// Body-frame yaw rate, rad/s.
+    pub r_rad_s: f64,
+    /// Kinetic energy of body and added mass, J.
+    pub kinetic_energy_j: f64,
+    /// Roll, pitch (rad), heave velocity (m/s), roll and pitch rates (rad/s), with
+    /// [`Record::attitude`].
+    pub attitude: Option<[f64; 5]>,
+    /// Every joint's angle and rate (indexed by joint), with [`Record::joints`]; empty
+    /// otherwise.
+    pub joints: &'r [JointMotion],
+    /// Each force component's name and body-frame wrench about the body origin
+    /// `[X, Y, Z, K, M, N]`, with [`Record::forces`]; empty otherwise.
+    pub forces: &'r [(String, [f64; 6])],
+}
+
+/// Where a streaming run's rows go ([`Stepper::stream`]).
+pub type RowSink<'a> = Box<dyn FnMut(&RecordedRow<'_>) -> std::io::Result<()> + Send + 'a>;
+
 /// Writes the trajectory's rows.
-struct Recorder {
+struct Recorder<'a> {
     trajectory: Trajectory,
     options: Record,
     every: usize,
@@ -691,10 +769,19 @@ struct Recorder {
     /// Joint motions and kinematics at a row's time (for the joint and force columns).
     motions: Vec<JointMotion>,
     kinematics: Kinematics,
+    /// Where the rows go as they are made ([`Stepper::stream`]), and the first failure.
+    sink: Option<RowSink<'a>>,
+    sink_error: Option<(f64, std::io::Error)>,
+    /// The force columns of the row being streamed (the names kept from the first).
+    forces: Vec<(String, [f64; 6])>,
 }
 
-impl Recorder {
+impl Recorder<'_> {
     fn record(&mut self, sim: &Simulation, drive: &Drive<'_>, t: f64, y: &StateVector) {
+        if self.sink.is_some() {
+            self.stream(sim, drive, t, y);
+            return;
+        }
         let s = State(*y);
         let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
         let traj = &mut self.trajectory;
@@ -752,6 +839,72 @@ impl Recorder {
                 }
                 i += 1;
             });
+        }
+    }
+
+    /// A row to the sink: the path columns kept for the metrics, the rest handed out.
+    fn stream(&mut self, sim: &Simulation, drive: &Drive<'_>, t: f64, y: &StateVector) {
+        let s = State(*y);
+        let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
+        let kinetic_energy_j = self.dynamics.kinetic_energy(&lin, &ang);
+        let traj = &mut self.trajectory;
+        traj.t_s.push(t);
+        traj.x_m.push(y[0]);
+        traj.y_m.push(y[1]);
+        traj.z_m.push(y[2]);
+        traj.yaw_rad.push(s.yaw());
+        traj.u_m_s.push(lin.x);
+        traj.v_m_s.push(lin.y);
+        traj.r_rad_s.push(ang.z);
+        traj.kinetic_energy_j.push(kinetic_energy_j);
+        if self.sink_error.is_some() {
+            return;
+        }
+        let o = self.options;
+        let attitude = o.attitude.then(|| {
+            let (roll, pitch, _) = s.attitude().euler_angles();
+            [roll, pitch, lin.z, ang.x, ang.y]
+        });
+        if o.joints || o.forces {
+            drive.sample(t, &mut self.motions);
+        }
+        if o.forces {
+            self.kinematics.update(&sim.robot, &self.motions);
+            let body = BodyState {
+                linear_velocity_m_s: lin,
+                angular_velocity_rad_s: ang,
+                attitude: s.attitude(),
+            };
+            let input = ForceInput::new(&sim.robot, &self.kinematics, &body, t);
+            let forces = &mut self.forces;
+            let mut i = 0;
+            sim.model.for_each_component(&input, &mut |name, w| {
+                let row = [
+                    w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
+                ];
+                match forces.get_mut(i) {
+                    Some(c) => c.1 = row,
+                    None => forces.push((name.to_string(), row)),
+                }
+                i += 1;
+            });
+        }
+        let row = RecordedRow {
+            t_s: t,
+            position_m: [y[0], y[1], y[2]],
+            yaw_rad: s.yaw(),
+            u_m_s: lin.x,
+            v_m_s: lin.y,
+            r_rad_s: ang.z,
+            kinetic_energy_j,
+            attitude,
+            joints: if o.joints { &self.motions } else { &[] },
+            forces: if o.forces { &self.forces } else { &[] },
+        };
+        if let Some(sink) = self.sink.as_mut()
+            && let Err(e) = sink(&row)
+        {
+            self.sink_error = Some((t, e));
         }
     }
 }

@@ -30,14 +30,18 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// Writes the trajectory as CSV, with `# key=value` comments that `analyze` reads back
-/// (`meta`, more of them, each with a leading space).
-pub fn write_trajectory_csv(
+/// The comment lines and the column header of a trajectory CSV: `# key=value` comments
+/// that `analyze` reads back (`meta`, more of them, each with a leading space), then the
+/// path's columns and those `Record` added (attitude, every joint's, each force
+/// component's).
+fn write_csv_head(
     w: &mut dyn std::io::Write,
     case: &Case,
-    t: &Trajectory,
     period_s: f64,
     meta: &str,
+    attitude: bool,
+    joints: bool,
+    forces: &mut dyn Iterator<Item = &str>,
 ) -> std::io::Result<()> {
     writeln!(
         w,
@@ -54,63 +58,183 @@ pub fn write_trajectory_csv(
         period_s,
         case.robot.body_length_m()
     )?;
-    // The columns `Record` added, when it did.
     let name = |s: &str| -> String {
         s.chars()
             .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
             .collect()
     };
     let mut header = String::from("t_s,x_m,y_m,z_m,yaw_rad,u_m_s,v_m_s,r_rad_s,kinetic_energy_j");
-    let attitude = !t.roll_rad.is_empty();
     if attitude {
         header.push_str(",roll_rad,pitch_rad,w_m_s,p_rad_s,q_rad_s");
     }
-    let joints = case.robot.joints();
-    if !t.joint_angle_rad.is_empty() {
-        for j in joints {
+    if joints {
+        for j in case.robot.joints() {
             let n = name(&j.name);
             header.push_str(&format!(",{n}_rad,{n}_rad_s"));
         }
     }
-    for c in &t.forces {
-        let n = name(&c.name);
+    for c in forces {
+        let n = name(c);
         for axis in ["x_n", "y_n", "z_n", "k_n_m", "m_n_m", "n_n_m"] {
             header.push_str(&format!(",{n}_{axis}"));
         }
     }
-    writeln!(w, "{header}")?;
+    writeln!(w, "{header}")
+}
+
+/// One CSV row: the path's nine columns, then the attitude's five, each joint's angle and
+/// rate, each force component's wrench.
+fn write_csv_row(
+    w: &mut dyn std::io::Write,
+    path: [f64; 9],
+    attitude: Option<[f64; 5]>,
+    joints: &mut dyn Iterator<Item = (f64, f64)>,
+    forces: &mut dyn Iterator<Item = &[f64; 6]>,
+) -> std::io::Result<()> {
+    let [t, x, y, z, yaw, u, v, r, e] = path;
+    write!(w, "{t},{x},{y},{z},{yaw},{u},{v},{r},{e}")?;
+    if let Some([roll, pitch, heave, p, q]) = attitude {
+        write!(w, ",{roll},{pitch},{heave},{p},{q}")?;
+    }
+    for (angle, rate) in joints {
+        write!(w, ",{angle},{rate}")?;
+    }
+    for wrench in forces {
+        for v in wrench {
+            write!(w, ",{v}")?;
+        }
+    }
+    writeln!(w)
+}
+
+/// Writes the trajectory as CSV (see [`write_csv_head`] and [`write_csv_row`]).
+pub fn write_trajectory_csv(
+    w: &mut dyn std::io::Write,
+    case: &Case,
+    t: &Trajectory,
+    period_s: f64,
+    meta: &str,
+) -> std::io::Result<()> {
+    let attitude = !t.roll_rad.is_empty();
+    write_csv_head(
+        w,
+        case,
+        period_s,
+        meta,
+        attitude,
+        !t.joint_angle_rad.is_empty(),
+        &mut t.forces.iter().map(|c| c.name.as_str()),
+    )?;
     for i in 0..t.len() {
-        write!(
+        write_csv_row(
             w,
-            "{},{},{},{},{},{},{},{},{}",
-            t.t_s[i],
-            t.x_m[i],
-            t.y_m[i],
-            t.z_m[i],
-            t.yaw_rad[i],
-            t.u_m_s[i],
-            t.v_m_s[i],
-            t.r_rad_s[i],
-            t.kinetic_energy_j[i]
+            [
+                t.t_s[i],
+                t.x_m[i],
+                t.y_m[i],
+                t.z_m[i],
+                t.yaw_rad[i],
+                t.u_m_s[i],
+                t.v_m_s[i],
+                t.r_rad_s[i],
+                t.kinetic_energy_j[i],
+            ],
+            attitude.then(|| {
+                [
+                    t.roll_rad[i],
+                    t.pitch_rad[i],
+                    t.w_m_s[i],
+                    t.p_rad_s[i],
+                    t.q_rad_s[i],
+                ]
+            }),
+            &mut t
+                .joint_angle_rad
+                .iter()
+                .zip(&t.joint_rate_rad_s)
+                .map(|(a, r)| (a[i], r[i])),
+            &mut t.forces.iter().map(|c| &c.wrench[i]),
         )?;
-        if attitude {
-            write!(
-                w,
-                ",{},{},{},{},{}",
-                t.roll_rad[i], t.pitch_rad[i], t.w_m_s[i], t.p_rad_s[i], t.q_rad_s[i]
-            )?;
-        }
-        for (a, r) in t.joint_angle_rad.iter().zip(&t.joint_rate_rad_s) {
-            write!(w, ",{},{}", a[i], r[i])?;
-        }
-        for c in &t.forces {
-            for v in &c.wrench[i] {
-                write!(w, ",{v}")?;
-            }
-        }
-        writeln!(w)?;
     }
     Ok(())
+}
+
+/// Runs an open-loop `simulate` with its rows streamed into `--out` as they are made (the
+/// temporary file written exclusively and renamed at the end, as every output), so that
+/// memory does not grow with `--record`'s columns or the duration.
+fn simulate_streamed(
+    a: &SimulateArgs,
+    case: &Case,
+    out: &Path,
+    inputs: &[&Path],
+) -> anyhow::Result<SimulationResult> {
+    let sim = case.simulation()?.record(a.output.record.0);
+    let mut failure: Option<tursiops::Error> = None;
+    let mut result = None;
+    let written = write_atomic_with("--out", out, inputs, |w| {
+        let run = (|| -> Result<SimulationResult, tursiops::Error> {
+            let mut run = sim.start()?;
+            let period_s = run.period_s();
+            let record = a.output.record.0;
+            let mut head = false;
+            run.stream(Box::new(move |row: &tursiops::RecordedRow<'_>| {
+                if !head {
+                    head = true;
+                    write_csv_head(
+                        &mut *w,
+                        case,
+                        period_s,
+                        "",
+                        record.attitude,
+                        record.joints,
+                        &mut row.forces.iter().map(|(n, _)| n.as_str()),
+                    )?;
+                }
+                let [x, y, z] = row.position_m;
+                write_csv_row(
+                    &mut *w,
+                    [
+                        row.t_s,
+                        x,
+                        y,
+                        z,
+                        row.yaw_rad,
+                        row.u_m_s,
+                        row.v_m_s,
+                        row.r_rad_s,
+                        row.kinetic_energy_j,
+                    ],
+                    row.attitude,
+                    &mut row.joints.iter().map(|m| (m.angle_rad, m.rate_rad_s)),
+                    &mut row.forces.iter().map(|(_, wrench)| wrench),
+                )
+            }))?;
+            run.run(&mut ())?;
+            run.finish()
+        })();
+        match run {
+            Ok(r) => {
+                result = Some(r);
+                Ok(())
+            }
+            Err(e) => {
+                failure = Some(e);
+                Err(std::io::Error::other("the simulation stopped"))
+            }
+        }
+    });
+    match (failure, written, result) {
+        (Some(tursiops::Error::Output { t_s, source }), _, _) => {
+            bail!(
+                "--out {}: cannot write (at t = {t_s} s): {source}",
+                out.display()
+            )
+        }
+        (Some(e), _, _) => Err(e.into()),
+        (None, Err(e), _) => Err(e),
+        (None, Ok(()), Some(r)) => Ok(r),
+        (None, Ok(()), None) => bail!("--out {}: the run produced no result", out.display()),
+    }
 }
 
 pub fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
@@ -167,12 +291,24 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &a.output.out {
         check_output("--out", out, &inputs)?;
     }
-    let s = run_simulate(&a, &case)?;
-    if let Some(out) = &a.output.out {
-        write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &case, &s.result.trajectory, s.result.period_s, "")
-        })?;
-    }
+    let s = match &a.output.out {
+        // Open loop: the rows streamed into the file as the run makes them.
+        Some(out) if a.heading_deg.is_none() => {
+            let result = simulate_streamed(&a, &case, out, &inputs)?;
+            Simulated {
+                record: SimRecord::Open(case.record(&result)),
+                result,
+            }
+        }
+        Some(out) => {
+            let s = run_simulate(&a, &case)?;
+            write_atomic_with("--out", out, &inputs, |w| {
+                write_trajectory_csv(w, &case, &s.result.trajectory, s.result.period_s, "")
+            })?;
+            s
+        }
+        None => run_simulate(&a, &case)?,
+    };
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&s.record)?);
         return Ok(ExitCode::SUCCESS);

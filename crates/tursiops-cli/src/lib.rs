@@ -109,5 +109,18 @@ fn clap_message(e: &clap::Error) -> String {
 
 /// An error and its causes on one line.
 fn one_line(e: &anyhow::Error) -> String {
-    format!("{e:#}").replace('\n', " ")
+    // The chain as `{e:#}` joins it, less each cause whose text a message before it
+    // already carries (an error that quotes its source would say it twice).
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out.replace('\n', " ")
 }

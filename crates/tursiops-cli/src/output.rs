@@ -164,7 +164,7 @@ pub fn write_atomic_with(
     flag: &str,
     path: &Path,
     inputs: &[&Path],
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    write: impl FnOnce(&mut (dyn Write + Send)) -> std::io::Result<()>,
 ) -> anyhow::Result<()> {
     use std::os::unix::fs::PermissionsExt;
     check_output(flag, path, inputs)?;
