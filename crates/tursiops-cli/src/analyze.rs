@@ -36,19 +36,53 @@ fn column(header: &[String], names: &[(&str, f64)]) -> Option<(usize, f64)> {
 }
 
 pub fn read_csv(path: &Path) -> anyhow::Result<Recorded> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
-    parse_csv(&text, path)
+    use std::io::BufRead;
+    let file =
+        std::fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let lines = std::io::BufReader::with_capacity(1 << 16, file)
+        .lines()
+        .map(|l| l.with_context(|| format!("{}: cannot read", path.display())));
+    parse_lines(lines, path)
 }
 
-/// Parses trajectory CSV text (a UTF-8 byte-order mark, as spreadsheet programs write,
-/// is skipped); `path` labels errors.
+/// Parses trajectory CSV text as [`read_csv`] reads a file; `path` labels errors.
+#[cfg(test)]
 pub fn parse_csv(text: &str, path: &Path) -> anyhow::Result<Recorded> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    parse_lines(text.lines().map(|l| Ok(l.to_string())), path)
+}
+
+/// The columns of a trajectory CSV: time, x, y (each with its unit's scale) and yaw if
+/// the header names one.
+struct Columns {
+    t: (usize, f64),
+    x: (usize, f64),
+    y: (usize, f64),
+    yaw: Option<(usize, f64)>,
+}
+
+/// Parses a trajectory CSV line by line, each row into the columns as it comes (nothing
+/// but the columns is kept, and at most [`tursiops::MAX_RECORDED_ROWS`] rows); a UTF-8
+/// byte-order mark, as spreadsheet programs write, is skipped, and `path` labels errors.
+fn parse_lines(
+    lines: impl Iterator<Item = anyhow::Result<String>>,
+    path: &Path,
+) -> anyhow::Result<Recorded> {
     let mut meta = HashMap::new();
-    let mut header: Option<Vec<String>> = None;
-    let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
-    for (n, line) in text.lines().enumerate() {
+    let mut header: Option<(Vec<String>, Columns)> = None;
+    let mut out = Recorded {
+        t: Vec::new(),
+        x: Vec::new(),
+        y: Vec::new(),
+        yaw: None,
+        meta: HashMap::new(),
+    };
+    for (n, line) in lines.enumerate() {
+        let line = line?;
+        let line = if n == 0 {
+            line.strip_prefix('\u{feff}').unwrap_or(&line)
+        } else {
+            &line
+        };
         let line = line.trim();
         if line.is_empty() {
             continue;
@@ -61,58 +95,29 @@ pub fn parse_csv(text: &str, path: &Path) -> anyhow::Result<Recorded> {
             }
             continue;
         }
-        if header.is_none() {
-            header = Some(
-                line.split(',')
-                    .map(|h| h.trim().to_ascii_lowercase())
-                    .collect(),
+        let Some((names, columns)) = &header else {
+            let names: Vec<String> = line
+                .split(',')
+                .map(|h| h.trim().to_ascii_lowercase())
+                .collect();
+            let columns = columns_of(&names, path)?;
+            out.yaw = columns.yaw.map(|_| Vec::new());
+            header = Some((names, columns));
+            continue;
+        };
+        if out.t.len() >= tursiops::MAX_RECORDED_ROWS as usize {
+            bail!(
+                "{}: more than {} rows (tursiops::MAX_RECORDED_ROWS)",
+                path.display(),
+                tursiops::MAX_RECORDED_ROWS
             );
-        } else {
-            rows.push((n + 1, line.split(',').map(str::trim).collect()));
         }
-    }
-    let Some(header) = header else {
-        bail!("{}: empty file (no header line)", path.display())
-    };
-    let need = |what: &str, names: &[(&str, f64)]| {
-        column(&header, names).with_context(|| {
-            format!("{}: no {what} column; the header names the columns with units, e.g. t_s,x_m,y_m[,yaw_rad]", path.display())
-        })
-    };
-    let tc = need(
-        "time",
-        &[("t_s", 1.0), ("t", 1.0), ("time_s", 1.0), ("t_ms", 1e-3)],
-    )?;
-    let xc = need(
-        "x",
-        &[("x_m", 1.0), ("x", 1.0), ("x_mm", 1e-3), ("x_cm", 1e-2)],
-    )?;
-    let yc = need(
-        "y",
-        &[("y_m", 1.0), ("y", 1.0), ("y_mm", 1e-3), ("y_cm", 1e-2)],
-    )?;
-    let yawc = column(
-        &header,
-        &[
-            ("yaw_rad", 1.0),
-            ("yaw", 1.0),
-            ("yaw_deg", std::f64::consts::PI / 180.0),
-        ],
-    );
-    if rows.is_empty() {
-        bail!("{}: no data rows after the header", path.display());
-    }
-    let mut out = Recorded {
-        t: Vec::new(),
-        x: Vec::new(),
-        y: Vec::new(),
-        yaw: yawc.map(|_| Vec::new()),
-        meta,
-    };
-    for (line, fields) in &rows {
-        let get = |(i, scale): (usize, f64), name: &str| -> anyhow::Result<f64> {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let row = n + 1;
+        let get = |(i, scale): (usize, f64)| -> anyhow::Result<f64> {
+            let name = &names[i];
             let s = fields.get(i).with_context(|| {
-                format!("{}: line {line}: missing column {name}", path.display())
+                format!("{}: line {row}: missing column {name}", path.display())
             })?;
             let v: f64 = s
                 .parse()
@@ -120,20 +125,58 @@ pub fn parse_csv(text: &str, path: &Path) -> anyhow::Result<Recorded> {
                 .filter(|v: &f64| v.is_finite())
                 .with_context(|| {
                     format!(
-                        "{}: line {line}: {name} = `{s}` is not a finite number",
+                        "{}: line {row}: {name} = `{s}` is not a finite number",
                         path.display()
                     )
                 })?;
             Ok(v * scale)
         };
-        out.t.push(get(tc, &header[tc.0])?);
-        out.x.push(get(xc, &header[xc.0])?);
-        out.y.push(get(yc, &header[yc.0])?);
-        if let (Some(c), Some(col)) = (yawc, out.yaw.as_mut()) {
-            col.push(get(c, &header[c.0])?);
+        out.t.push(get(columns.t)?);
+        out.x.push(get(columns.x)?);
+        out.y.push(get(columns.y)?);
+        if let (Some(c), Some(col)) = (columns.yaw, out.yaw.as_mut()) {
+            col.push(get(c)?);
         }
     }
+    if header.is_none() {
+        bail!("{}: empty file (no header line)", path.display())
+    }
+    if out.t.is_empty() {
+        bail!("{}: no data rows after the header", path.display());
+    }
+    out.meta = meta;
     Ok(out)
+}
+
+/// The time, x, y and yaw columns a header names, with their units.
+fn columns_of(header: &[String], path: &Path) -> anyhow::Result<Columns> {
+    let need = |what: &str, names: &[(&str, f64)]| {
+        column(header, names).with_context(|| {
+            format!("{}: no {what} column; the header names the columns with units, e.g. t_s,x_m,y_m[,yaw_rad]", path.display())
+        })
+    };
+    Ok(Columns {
+        t: need(
+            "time",
+            &[("t_s", 1.0), ("t", 1.0), ("time_s", 1.0), ("t_ms", 1e-3)],
+        )?,
+        x: need(
+            "x",
+            &[("x_m", 1.0), ("x", 1.0), ("x_mm", 1e-3), ("x_cm", 1e-2)],
+        )?,
+        y: need(
+            "y",
+            &[("y_m", 1.0), ("y", 1.0), ("y_mm", 1e-3), ("y_cm", 1e-2)],
+        )?,
+        yaw: column(
+            header,
+            &[
+                ("yaw_rad", 1.0),
+                ("yaw", 1.0),
+                ("yaw_deg", std::f64::consts::PI / 180.0),
+            ],
+        ),
+    })
 }
 
 #[derive(Serialize)]
