@@ -174,14 +174,6 @@ pub fn simulation_size(
     dt_s: f64,
     record_every: usize,
 ) -> Result<(usize, usize), Error> {
-    // Exponent form for huge and tiny values: `1e300`, not three hundred digits.
-    let shown = |v: f64| {
-        if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
-            format!("{v:e}")
-        } else {
-            format!("{v}")
-        }
-    };
     let invalid = |key: &str, v: f64, reason: String| Error::InvalidValue {
         key: key.into(),
         value: shown(v),
@@ -236,6 +228,16 @@ pub fn simulation_size(
     }
     let to_usize = |v: u64| usize::try_from(v).unwrap_or(usize::MAX);
     Ok((to_usize(steps), to_usize(rows)))
+}
+
+/// A value for a message, in exponent form when huge or tiny: `1e300`, not three hundred
+/// digits.
+fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// What a simulation produced.
@@ -535,7 +537,7 @@ impl Simulation {
     pub fn check(&self) -> Result<(), Error> {
         let invalid = |key: &str, v: f64, reason: String| Error::InvalidValue {
             key: key.into(),
-            value: format!("{v}"),
+            value: shown(v),
             reason,
         };
         simulation_size(self.duration_s, self.dt_s, self.record_every)?;
@@ -562,6 +564,32 @@ impl Simulation {
                 "initial_heading_rad",
                 self.initial_heading_rad,
                 "must be finite".into(),
+            ));
+        }
+        if let IntegratorKind::Dopri5 { rtol, atol } = self.integrator {
+            for (key, v) in [("rtol", rtol), ("atol", atol)] {
+                if !(v.is_finite() && v > 0.0 && v < 1.0) {
+                    return Err(invalid(
+                        key,
+                        v,
+                        "must be between 0 and 1 (a tolerance of 1 or more controls nothing)"
+                            .into(),
+                    ));
+                }
+            }
+        }
+        if self.dynamics.planar
+            && let Some(i) = [2, 3, 4]
+                .into_iter()
+                .find(|&i| self.initial_twist[i] != 0.0)
+        {
+            return Err(invalid(
+                "initial_twist",
+                self.initial_twist[i],
+                format!(
+                    "component {} (heave, roll or pitch) must be 0 in a planar run, which holds them there: use the six-DOF dynamics",
+                    i + 1
+                ),
             ));
         }
         if !(self.control_rate_hz.is_finite() && self.control_rate_hz > 0.0) {

@@ -7,7 +7,7 @@ use tursiops_dynamics::{
 use tursiops_gait::PatternGait;
 use tursiops_hydro::{BodyState, ForceInput, ForceModel, Wrench};
 use tursiops_metrics::{MetricsOptions, Path2, turning_metrics};
-use tursiops_robot::{JointId, JointMotion, JointTrajectory, Kinematics};
+use tursiops_robot::{JointId, JointMotion, JointTrajectory, Kinematics, Vec3};
 
 use super::{
     Counted, ForceColumn, Record, Simulation, SimulationResult, Trajectory, simulation_size,
@@ -782,19 +782,8 @@ impl Recorder<'_> {
             self.stream(sim, drive, t, y);
             return;
         }
-        let s = State(*y);
-        let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
+        let (s, lin, ang, _) = self.push_path(t, y);
         let traj = &mut self.trajectory;
-        traj.t_s.push(t);
-        traj.x_m.push(y[0]);
-        traj.y_m.push(y[1]);
-        traj.z_m.push(y[2]);
-        traj.yaw_rad.push(s.yaw());
-        traj.u_m_s.push(lin.x);
-        traj.v_m_s.push(lin.y);
-        traj.r_rad_s.push(ang.z);
-        traj.kinetic_energy_j
-            .push(self.dynamics.kinetic_energy(&lin, &ang));
         let o = self.options;
         if o.attitude {
             let (roll, pitch, _) = s.attitude().euler_angles();
@@ -842,8 +831,9 @@ impl Recorder<'_> {
         }
     }
 
-    /// A row to the sink: the path columns kept for the metrics, the rest handed out.
-    fn stream(&mut self, sim: &Simulation, drive: &Drive<'_>, t: f64, y: &StateVector) {
+    /// Pushes a row's path, velocities and energy (what the metrics need); returns the
+    /// state, its body-frame linear and angular velocities and the kinetic energy.
+    fn push_path(&mut self, t: f64, y: &StateVector) -> (State, Vec3, Vec3, f64) {
         let s = State(*y);
         let (lin, ang) = (s.linear_velocity(), s.angular_velocity());
         let kinetic_energy_j = self.dynamics.kinetic_energy(&lin, &ang);
@@ -857,6 +847,12 @@ impl Recorder<'_> {
         traj.v_m_s.push(lin.y);
         traj.r_rad_s.push(ang.z);
         traj.kinetic_energy_j.push(kinetic_energy_j);
+        (s, lin, ang, kinetic_energy_j)
+    }
+
+    /// A row to the sink: the path columns kept for the metrics, the rest handed out.
+    fn stream(&mut self, sim: &Simulation, drive: &Drive<'_>, t: f64, y: &StateVector) {
+        let (s, lin, ang, kinetic_energy_j) = self.push_path(t, y);
         if self.sink_error.is_some() {
             return;
         }

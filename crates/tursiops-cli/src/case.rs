@@ -292,6 +292,8 @@ impl Case {
                         "dt_s" => "--dt",
                         "duration_s" => "--duration",
                         "initial_twist" => "--initial-twist",
+                        "rtol" => "--rtol",
+                        "atol" => "--atol",
                         "tank" => "--tank",
                         other => other,
                     };

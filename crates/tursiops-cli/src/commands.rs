@@ -9,7 +9,7 @@ use tursiops::robot::JointKind;
 use tursiops::{SimulationResult, Trajectory};
 
 use crate::args::{BenchArgs, Cli, Command, RobotArgs, SimulateArgs, StabilityArgs};
-use crate::case::{Case, Lists, case, load_model_spec, load_robot};
+use crate::case::{Case, Lists, case, load_model_spec, load_robot, positive};
 use crate::output::{RunRecord, angle_deg, check_output, write_atomic_with};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -266,6 +266,8 @@ pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
+    // Checked whether or not a heading uses it: a value the run ignores is still refused.
+    positive("--control-rate", a.control_rate_hz)?;
     if let Some(heading) = a.heading_deg {
         crate::control::check_heading(a, &case, heading)?;
     }

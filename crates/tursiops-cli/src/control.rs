@@ -61,7 +61,23 @@ pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow:
     if !heading_deg.is_finite() {
         bail!("--heading-deg {heading_deg}: must be finite");
     }
-    positive("--control-rate", a.control_rate_hz)?;
+    if heading_deg.abs() > 180.0 {
+        let same = (heading_deg + 180.0).rem_euclid(360.0) - 180.0;
+        bail!(
+            "--heading-deg {}: outside -180..180 (the same heading is {})",
+            crate::output::num(heading_deg),
+            crate::output::num(same)
+        );
+    }
+    let rate = positive("--control-rate", a.control_rate_hz)?;
+    if rate * case.duration_s < 10.0 {
+        bail!(
+            "--control-rate {}: fewer than ten controller calls in the {} s run; at least {} Hz",
+            crate::output::num(rate),
+            crate::output::num(case.duration_s),
+            crate::output::num(10.0 / case.duration_s)
+        );
+    }
     HeadingController::new(&case.robot, 0.0, HeadingGains::default()).context("--heading-deg")?;
     Ok(())
 }

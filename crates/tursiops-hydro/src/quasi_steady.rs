@@ -709,20 +709,21 @@ impl QuasiSteady {
                 omega_body: body.angular_velocity_rad_s,
                 lag,
             };
+            // The pectoral fins' added mass (see `fin_added_mass`), the whole fin's.
+            if pectoral && added_mass {
+                let m = FinMotion::of(body, k);
+                let u = m.velocity.dot(&k.chord);
+                let name = if SPLIT { labels(surface)[3] } else { "" };
+                sink(
+                    name,
+                    m.apparent_mass(c.added_mass, c.half_chord, c.span, u, k),
+                );
+            }
             let r = k.position_m;
             if STRIPS {
                 // Blade elements: the fin in strips across its span (see `blade_elements`).
                 let [lift, drag, pressure] =
                     self.blade_elements::<SPLIT>(surface, c, k, body, circulation, inv_e);
-                if pectoral && added_mass {
-                    let m = FinMotion::of(body, k);
-                    let u = m.velocity.dot(&k.chord);
-                    let name = if SPLIT { labels(surface)[3] } else { "" };
-                    sink(
-                        name,
-                        m.apparent_mass(c.added_mass, c.half_chord, c.span, u, k),
-                    );
-                }
                 if SPLIT {
                     let [lift_name, drag_name, pressure_name, _] = labels(surface);
                     sink(lift_name, lift);
@@ -737,16 +738,6 @@ impl QuasiSteady {
                 continue;
             }
             let f = self.fin::<false>(surface, c, k, v, circulation, inv_e);
-            // The pectoral fins' added mass (see `fin_added_mass`).
-            if pectoral && added_mass {
-                let m = FinMotion::of(body, k);
-                let u = m.velocity.dot(&k.chord);
-                let name = if SPLIT { labels(surface)[3] } else { "" };
-                sink(
-                    name,
-                    m.apparent_mass(c.added_mass, c.half_chord, c.span, u, k),
-                );
-            }
             if !SPLIT {
                 sink("", Wrench::at_point(f.lift + f.drag + f.pressure, r));
                 continue;

@@ -7,34 +7,15 @@
 
 use std::path::Path;
 
-use tursiops_hydro::{
-    BodyState, DragInflow, ForceInput, ForceModel, ModelSpec, QuasiSteady, Wrench,
-};
+use tursiops_hydro::{BodyState, DragInflow, ForceInput, ForceModel, ModelSpec, QuasiSteady};
 mod support;
 
-use support::dolphin_at_rest;
-use tursiops_robot::{Kinematics, Robot, Vec3};
+use support::{component, dolphin_at_rest};
+use tursiops_robot::Vec3;
 
 const RHO: f64 = 1000.0;
 const AREA: f64 = 0.02;
 const SPAN: f64 = 0.2;
-
-fn component(
-    model: &QuasiSteady,
-    robot: &Robot,
-    k: &Kinematics,
-    body: &BodyState,
-    name: &str,
-) -> Wrench {
-    let mut got = None;
-    model.for_each_component(&ForceInput::new(robot, k, body, 0.0), &mut |n, w| {
-        if n == name {
-            assert!(got.is_none(), "{name} reported twice");
-            got = Some(w);
-        }
-    });
-    got.unwrap_or_else(|| panic!("no component {name}"))
-}
 
 fn elements(n: usize) -> QuasiSteady {
     QuasiSteady {

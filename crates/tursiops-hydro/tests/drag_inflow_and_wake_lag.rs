@@ -7,8 +7,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
 use tursiops_hydro::{
-    BodyState, DragInflow, ForceInput, ForceModel, QuasiSteady, WagnerTime, drag_coefficient,
-    theodorsen,
+    BodyState, DragInflow, ForceModel, QuasiSteady, WagnerTime, drag_coefficient, theodorsen,
 };
 mod support;
 
@@ -30,13 +29,7 @@ fn component(
     body: &BodyState,
     name: &str,
 ) -> Vec3 {
-    let mut got = None;
-    model.for_each_component(&ForceInput::new(robot, k, body, 0.0), &mut |n, w| {
-        if n == name {
-            got = Some(w.force);
-        }
-    });
-    got.unwrap_or_else(|| panic!("no component {name}"))
+    support::component(model, robot, k, body, name).force
 }
 
 fn moving(v: Vec3) -> BodyState {
