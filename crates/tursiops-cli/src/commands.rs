@@ -266,6 +266,21 @@ pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
+    // A setting the pattern does not use, given on the command line: said, not silently
+    // dropped (the run is the same without it).
+    let pattern = case.params.pattern;
+    if a.gait.head_deg.is_some() && h != 0.0 && !pattern.uses_head() && a.heading_deg.is_none() {
+        eprintln!(
+            "tursiops: warning: --head-deg {}: pattern {pattern} holds the head straight (Patterns III and IV offset it)",
+            crate::output::num(h)
+        );
+    }
+    if a.gait.freq.is_some() && !pattern.uses_fins() {
+        eprintln!(
+            "tursiops: warning: --freq {}: pattern {pattern} does not move the pectoral fins (Patterns I, II and IV do)",
+            crate::output::num(f)
+        );
+    }
     // Checked whether or not a heading uses it: a value the run ignores is still refused.
     positive("--control-rate", a.control_rate_hz)?;
     if let Some(heading) = a.heading_deg {
@@ -420,11 +435,19 @@ fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
         d.n_v,
         d.n_r
     );
+    // The largest real part, zero to rounding: a perturbation neither grows nor decays.
+    let largest = rec
+        .eigenvalues
+        .iter()
+        .map(|z| z[0])
+        .fold(f64::NEG_INFINITY, f64::max);
     outln!(
         "  criterion C = Y_v N_r - N_v Y_r = {:+.5}: {}",
         rec.criterion,
         if rec.stable {
             "directionally stable (every eigenvalue decays)"
+        } else if largest.abs() <= 1e-9 {
+            "neutral (the largest eigenvalue is zero: a perturbation neither grows nor decays)"
         } else {
             "unstable (an eigenvalue grows)"
         }
@@ -461,6 +484,12 @@ fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     use tursiops::dynamics::IntegratorKind;
     if a.repeat == 0 {
         bail!("--repeat 0: must be at least 1");
+    }
+    if a.repeat > 100 {
+        bail!(
+            "--repeat {}: at most 100 (the fastest of a few runs is the measurement)",
+            a.repeat
+        );
     }
     if a.work_precision {
         if a.integrator.is_some() {

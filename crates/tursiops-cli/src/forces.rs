@@ -38,7 +38,10 @@ pub fn forces(a: ForcesArgs) -> anyhow::Result<ExitCode> {
     }
     let mut motions = vec![JointMotion::default(); robot.joints().len()];
     for (flag, list, is_rate) in [("--joints", &a.joints, false), ("--rates", &a.rates, true)] {
-        for (name, deg) in list.iter().cloned() {
+        for (k, (name, deg)) in list.iter().cloned().enumerate() {
+            if list[..k].iter().any(|(other, _)| *other == name) {
+                bail!("{flag}: joint `{name}` is given twice");
+            }
             let id = robot.joint_id(&name).map_err(|_| {
                 anyhow::anyhow!("{flag}: robot `{}` has no joint `{name}`", robot.name())
             })?;

@@ -60,10 +60,23 @@ pub fn state(s: &str) -> Result<Six, String> {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RecordArg(pub tursiops::Record);
 
-/// `attitude,joints,forces`, any of them (empty: none).
+/// `attitude,joints,forces`, any of them, each once (an empty flag value: none).
 pub fn record(s: &str) -> Result<RecordArg, String> {
     let mut r = tursiops::Record::default();
-    for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
+    if s.trim().is_empty() {
+        return Ok(RecordArg(r));
+    }
+    let mut seen: Vec<&str> = Vec::new();
+    for item in s.split(',').map(str::trim) {
+        if item.is_empty() {
+            return Err(format!(
+                "`{s}`: an empty item; expected a comma list of attitude, joints, forces"
+            ));
+        }
+        if seen.contains(&item) {
+            return Err(format!("`{item}` is given twice"));
+        }
+        seen.push(item);
         match item {
             "attitude" => r.attitude = true,
             "joints" => r.joints = true,
@@ -82,15 +95,19 @@ pub fn record(s: &str) -> Result<RecordArg, String> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Course(pub Vec<[f64; 2]>);
 
-/// `x,y;x,y;...`: at least one waypoint, at most 10^4.
+/// `x,y;x,y;...`: at least one waypoint, at most 10^4, none empty (a trailing `;` aside).
 pub fn waypoints(s: &str) -> Result<Course, String> {
-    let parts: Vec<&str> = s
-        .split(';')
-        .map(str::trim)
-        .filter(|p| !p.is_empty())
-        .collect();
-    if parts.is_empty() {
+    let trimmed = s.trim();
+    let trimmed = trimmed.strip_suffix(';').unwrap_or(trimmed);
+    let parts: Vec<&str> = trimmed.split(';').map(str::trim).collect();
+    if trimmed.is_empty() {
         return Err("expected waypoints x,y;x,y;... in metres".into());
+    }
+    if let Some(i) = parts.iter().position(|p| p.is_empty()) {
+        return Err(format!(
+            "waypoint {} is empty; expected waypoints x,y;x,y;... in metres",
+            i + 1
+        ));
     }
     if parts.len() > 10_000 {
         return Err(format!("{} waypoints; at most 10000", parts.len()));

@@ -1233,3 +1233,45 @@ fn a_cases_file_over_the_limit_is_refused_before_it_is_read() {
     assert_eq!(code, 0, "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// With no fluid forces every eigenvalue is zero: `stability` says neutral, not unstable.
+#[test]
+fn stability_without_forces_is_neutral() {
+    let (code, out, err) = tursiops(&["stability", "--model", "none"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("neutral (the largest eigenvalue is zero"),
+        "{out}"
+    );
+}
+
+/// A head offset or fin frequency the pattern does not use is named in a one-line
+/// warning; the run is the one without it.
+#[test]
+fn settings_the_pattern_does_not_use_are_named() {
+    let (code, out, err) = tursiops(&["simulate", "--head-deg", "30", "--duration", "4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: --head-deg 30: pattern straight holds the head straight"),
+        "{err}"
+    );
+    let (_, plain, _) = tursiops(&["simulate", "--duration", "4"]);
+    assert_eq!(out, plain);
+    let (code, _, err) = tursiops(&[
+        "simulate",
+        "--pattern",
+        "III",
+        "--head-deg",
+        "20",
+        "--freq",
+        "2",
+        "--duration",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: --freq 2: pattern III does not move the pectoral fins"),
+        "{err}"
+    );
+    assert!(!err.contains("--head-deg"), "{err}");
+}
