@@ -199,6 +199,34 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         true,
     )?;
     set("--ramp", a.ramp_s, &mut params.ramp_s, 1.0, true)?;
+    if let Some(ramp) = a.ramp_s
+        && ramp > duration_s
+    {
+        bail!(
+            "--ramp {}: longer than the run (--duration {} s): the gait would never reach its amplitudes",
+            num(ramp),
+            num(duration_s)
+        );
+    }
+    // A fin frequency given on the command line whose one cycle outlasts the run.
+    if let Some(f) = a
+        .freq
+        .iter()
+        .flatten()
+        .find(|&&f| f > 0.0 && 1.0 / f > duration_s)
+    {
+        let cycle = 1.0 / f;
+        bail!(
+            "--freq {}: one fin cycle takes {} s, longer than the run (--duration {} s)",
+            num(*f),
+            if cycle >= 1e7 {
+                format!("{cycle:.3e}")
+            } else {
+                format!("{cycle:.3}")
+            },
+            num(duration_s)
+        );
+    }
     positive("--rtol", a.rtol)?;
     positive("--atol", a.atol)?;
     let integrator = match a.integrator {
