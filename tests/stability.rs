@@ -5,6 +5,16 @@
 
 use tursiops::Simulation;
 
+/// `spec` on `robot`, planar, with the Munk moment, at a 2 ms step.
+fn planar(robot: &tursiops::Robot, spec: &tursiops::ModelSpec) -> Simulation {
+    Simulation::new(robot.clone(), Box::new(spec.build(robot).unwrap()))
+        .dynamics(tursiops::DynamicsOptions {
+            munk_moment: true,
+            planar: true,
+        })
+        .dt_s(2e-3)
+}
+
 #[test]
 fn straight_swimming_equilibrium_is_straight_and_its_verdict_matches_a_kicked_run() {
     let s = Simulation::dolphin()
@@ -72,14 +82,7 @@ fn a_vertical_fin_aft_makes_straight_swimming_stable() {
     )
     .unwrap();
     let spec = tursiops::ModelSpec::paper().unwrap();
-    let sim = || {
-        Simulation::new(robot.clone(), Box::new(spec.build(&robot).unwrap()))
-            .dynamics(tursiops::DynamicsOptions {
-                munk_moment: true,
-                planar: true,
-            })
-            .dt_s(2e-3)
-    };
+    let sim = || planar(&robot, &spec);
     let s = sim().duration_s(60.0).stability().unwrap();
     assert!(s.stable, "{:?}", s.eigenvalues);
     assert!(s.criterion > 0.0, "criterion {}", s.criterion);
@@ -109,14 +112,7 @@ fn the_hull_models_kick_decays_at_its_slowest_eigenvalue() {
     let robot = tursiops::Robot::dolphin().unwrap();
     let spec = tursiops::ModelSpec::load(concat!(env!("CARGO_MANIFEST_DIR"), "/models/hull.toml"))
         .unwrap();
-    let sim = || {
-        Simulation::new(robot.clone(), Box::new(spec.build(&robot).unwrap()))
-            .dynamics(tursiops::DynamicsOptions {
-                munk_moment: true,
-                planar: true,
-            })
-            .dt_s(2e-3)
-    };
+    let sim = || planar(&robot, &spec);
     let s = sim().duration_s(60.0).stability().unwrap();
     assert!(s.stable && s.criterion > 0.0, "{:?}", s.eigenvalues);
     let slowest = s

@@ -803,32 +803,47 @@ impl Recorder<'_> {
             }
         }
         if o.forces {
-            self.kinematics.update(&sim.robot, &self.motions);
-            let body = BodyState {
-                linear_velocity_m_s: lin,
-                angular_velocity_rad_s: ang,
-                attitude: s.attitude(),
-            };
-            let input = ForceInput::new(&sim.robot, &self.kinematics, &body, t);
-            let mut i = 0;
-            let forces = &mut traj.forces;
-            let first = forces.is_empty() || traj.t_s.len() == 1;
-            sim.model.for_each_component(&input, &mut |name, w| {
-                let row = [
-                    w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
-                ];
-                if first && forces.len() <= i {
-                    forces.push(ForceColumn {
-                        name: name.to_string(),
+            self.evaluate_forces(sim, t, &s);
+            let traj = &mut self.trajectory;
+            if traj.forces.is_empty() || traj.t_s.len() == 1 {
+                traj.forces = self
+                    .forces
+                    .iter()
+                    .map(|(name, _)| ForceColumn {
+                        name: name.clone(),
                         wrench: Vec::new(),
-                    });
-                }
-                if let Some(c) = forces.get_mut(i) {
-                    c.wrench.push(row);
-                }
-                i += 1;
-            });
+                    })
+                    .collect();
+            }
+            for (c, (_, row)) in traj.forces.iter_mut().zip(&self.forces) {
+                c.wrench.push(*row);
+            }
         }
+    }
+
+    /// Each force component's name and wrench at this row into `forces` (the names kept
+    /// from the first row, no allocation after it).
+    fn evaluate_forces(&mut self, sim: &Simulation, t: f64, s: &State) {
+        self.kinematics.update(&sim.robot, &self.motions);
+        let body = BodyState {
+            linear_velocity_m_s: s.linear_velocity(),
+            angular_velocity_rad_s: s.angular_velocity(),
+            attitude: s.attitude(),
+        };
+        let input = ForceInput::new(&sim.robot, &self.kinematics, &body, t);
+        let forces = &mut self.forces;
+        let mut i = 0;
+        sim.model.for_each_component(&input, &mut |name, w| {
+            let row = [
+                w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
+            ];
+            match forces.get_mut(i) {
+                Some(c) => c.1 = row,
+                None => forces.push((name.to_string(), row)),
+            }
+            i += 1;
+        });
+        forces.truncate(i);
     }
 
     /// Pushes a row's path, velocities and energy (what the metrics need); returns the
@@ -865,25 +880,7 @@ impl Recorder<'_> {
             drive.sample(t, &mut self.motions);
         }
         if o.forces {
-            self.kinematics.update(&sim.robot, &self.motions);
-            let body = BodyState {
-                linear_velocity_m_s: lin,
-                angular_velocity_rad_s: ang,
-                attitude: s.attitude(),
-            };
-            let input = ForceInput::new(&sim.robot, &self.kinematics, &body, t);
-            let forces = &mut self.forces;
-            let mut i = 0;
-            sim.model.for_each_component(&input, &mut |name, w| {
-                let row = [
-                    w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
-                ];
-                match forces.get_mut(i) {
-                    Some(c) => c.1 = row,
-                    None => forces.push((name.to_string(), row)),
-                }
-                i += 1;
-            });
+            self.evaluate_forces(sim, t, &s);
         }
         let row = RecordedRow {
             t_s: t,

@@ -106,6 +106,21 @@ fn partial_file(path: &Path, mode: u32) -> std::io::Result<tempfile::NamedTempFi
 /// write in (tried by creating and removing a temporary file there). Links, pipes and
 /// devices are refused: the atomic rename would replace them with a regular file.
 pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result<()> {
+    check_target(flag, path, inputs)?;
+    // The probe is removed when it is dropped.
+    if let Err(e) = partial_file(path, 0o600) {
+        bail!(
+            "{flag} {}: cannot write in folder {}: {e}",
+            path.display(),
+            folder(path).display()
+        );
+    }
+    Ok(())
+}
+
+/// What [`check_output`] checks of the target itself (not the folder's writability, which
+/// creating the temporary then tries).
+fn check_target(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result<()> {
     let shown = path.display();
     match std::fs::symlink_metadata(path) {
         Ok(m) if !m.file_type().is_file() => bail!(
@@ -134,13 +149,6 @@ pub fn check_output(flag: &str, path: &Path, inputs: &[&Path]) -> anyhow::Result
             }
         }
     }
-    // The probe is removed when it is dropped.
-    if let Err(e) = partial_file(path, 0o600) {
-        bail!(
-            "{flag} {shown}: cannot write in folder {}: {e}",
-            folder(path).display()
-        );
-    }
     Ok(())
 }
 
@@ -159,7 +167,7 @@ pub fn write_atomic(flag: &str, path: &Path, bytes: &[u8], inputs: &[&Path]) -> 
 /// ([`PARTIAL_SUFFIX`], created exclusively under an unpredictable name), flushed, then
 /// renamed over the target, so an interrupted run never leaves a truncated file (and a
 /// signal removes the temporary file). A replaced file keeps its mode. Refuses what
-/// [`check_output`] refuses.
+/// [`check_output`] refuses, the unwritable folder with the temporary's error.
 pub fn write_atomic_with(
     flag: &str,
     path: &Path,
@@ -167,7 +175,9 @@ pub fn write_atomic_with(
     write: impl FnOnce(&mut (dyn Write + Send)) -> std::io::Result<()>,
 ) -> anyhow::Result<()> {
     use std::os::unix::fs::PermissionsExt;
-    check_output(flag, path, inputs)?;
+    // The target checked again at the write (it may have changed during the run); the
+    // temporary's creation is the folder's test.
+    check_target(flag, path, inputs)?;
     // A replaced file keeps its mode; a new one gets 0666 less the umask, as any program's.
     let kept = std::fs::metadata(path)
         .ok()

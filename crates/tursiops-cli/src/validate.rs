@@ -48,30 +48,13 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     let (robot, spec) = a.setup.load()?;
     let setup = Setup::new(robot, &spec);
     let checks = check(&setup, &reference)?;
-    let mut worst: f64 = 0.0;
-    let mut sum2 = 0.0;
-    let mut n = 0;
-    for c in &checks {
-        for e in c.relative_errors() {
-            worst = worst.max(e.abs());
-            sum2 += e * e;
-            n += 1;
-        }
-    }
-    let rms = (sum2 / n.max(1) as f64).sqrt();
+    let (rms, worst, n) = summary(checks.iter().flat_map(|c| c.relative_errors()));
     let points = match &data {
         Some(d) => check_points(&setup, d)?,
         None => Vec::new(),
     };
-    let (mut point_worst, mut point_sum2, mut point_n): (f64, f64, usize) = (0.0, 0.0, 0);
-    for p in &points {
-        for e in p.relative_errors() {
-            point_worst = point_worst.max(e.abs());
-            point_sum2 += e * e;
-            point_n += 1;
-        }
-    }
-    let point_rms = (point_sum2 / point_n.max(1) as f64).sqrt();
+    let (point_rms, point_worst, point_n) =
+        summary(points.iter().flat_map(|p| p.relative_errors()));
     // Straight swimming kicked into a slow turn: does the model hold a turn on its own?
     const KICK_RAD_S: f64 = 0.05;
     let kicked = setup.straight_line_kick(KICK_RAD_S)?;
@@ -284,4 +267,15 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The RMS, the largest magnitude and the count of `errors` (RMS 0 for none).
+fn summary(errors: impl Iterator<Item = f64>) -> (f64, f64, usize) {
+    let (mut worst, mut sum2, mut n) = (0.0f64, 0.0, 0usize);
+    for e in errors {
+        worst = worst.max(e.abs());
+        sum2 += e * e;
+        n += 1;
+    }
+    ((sum2 / n.max(1) as f64).sqrt(), worst, n)
 }
