@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         status.reached, status.total, status.max_cross_track_m
     );
     if let Some(path) = std::env::args().nth(1) {
-        let t = run.into_trajectory();
+        let t = run.into_trajectory()?;
         let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
         writeln!(w, "t_s,x_m,y_m,yaw_rad")?;
         for i in 0..t.len() {

@@ -1,7 +1,8 @@
 //! Fuzzing of the file loaders with proptest: arbitrary text and random
 //! mutations of the shipped files (deleted ranges, inserted bytes, swapped characters,
-//! truncation) must load or fail with an error, never panic. CI runs the default 256 cases
-//! per loader; a longer run: `PROPTEST_CASES=20000 cargo test --release --test fuzz_loaders`.
+//! truncation) must load or fail with an error, never panic. Each target runs the fuzz
+//! budget of `support/mutation.rs` (4096 cases in CI); a longer run:
+//! `TURSIOPS_FUZZ_CASES=100000 cargo test --release --test fuzz_loaders`.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
@@ -43,6 +44,8 @@ fn load_model(text: &str) {
 }
 
 proptest! {
+    #![proptest_config(mutation::fuzz_config())]
+
     #[test]
     fn robot_loader_never_panics_on_mutated_urdf(m in prop::collection::vec(mutation(), 1..4)) {
         load_robot(&apply(DOLPHIN_URDF, &m), DOLPHIN_HYDRO);

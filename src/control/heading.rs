@@ -116,7 +116,7 @@ impl HeadingController {
             if !(v.is_finite() || inf_ok && v == f64::INFINITY) {
                 return Err(GaitError::InvalidValue {
                     key: key.into(),
-                    value: format!("{v}"),
+                    value: tursiops_robot::shown_number(v),
                     reason: "must be finite".into(),
                 });
             }

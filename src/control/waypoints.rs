@@ -98,6 +98,15 @@ impl WaypointController {
         })
     }
 
+    /// Steers with `heading` instead of the default heading controller: its joint names,
+    /// gains and fin stroke (see [`HeadingController::with_joints`]); its target is set
+    /// by this controller at every tick.
+    #[must_use]
+    pub fn steered_by(mut self, heading: HeadingController) -> WaypointController {
+        self.heading = heading;
+        self
+    }
+
     /// Where the course stands.
     #[must_use]
     pub fn status(&self) -> WaypointStatus {

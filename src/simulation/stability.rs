@@ -170,7 +170,9 @@ impl Simulation {
     /// The robot's directional stability under this simulation's gait: runs it, takes the
     /// cycle means of the last steady cycles as the starting guess, finds the equilibrium
     /// of the cycle-averaged surge-sway-yaw equations and linearises them there (see the
-    /// module's equations). The linearisation is of the planar surge, sway and yaw.
+    /// module's equations). The linearisation is of the planar surge, sway and yaw, so
+    /// the simulation must be planar; its integrator, step and duration give only the
+    /// starting guess.
     ///
     /// ```
     /// use tursiops::Simulation;
@@ -185,6 +187,15 @@ impl Simulation {
                 key: "gait".into(),
                 value: "custom".into(),
                 reason: "stability needs one of the built-in patterns".into(),
+            });
+        }
+        if !self.dynamics.planar {
+            return Err(Error::InvalidValue {
+                key: "dynamics".into(),
+                value: "six-dof".into(),
+                reason: "stability linearises the planar surge-sway-yaw equations (eq. 50); \
+                         run it planar"
+                    .into(),
             });
         }
         let run = self.run()?;

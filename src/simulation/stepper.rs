@@ -470,9 +470,14 @@ impl<'a, I: Integrator> Stepper<'a, I> {
 
     /// Ends the run with the trajectory alone (no metrics: a path too short for them,
     /// or one they do not describe, such as a course of waypoints).
-    #[must_use]
-    pub fn into_trajectory(self) -> Trajectory {
-        self.recorder.trajectory
+    ///
+    /// # Errors
+    /// [`Error::Output`] when a row [`stream`](Stepper::stream)ed to a sink failed.
+    pub fn into_trajectory(mut self) -> Result<Trajectory, Error> {
+        if let Some((t_s, source)) = self.recorder.sink_error.take() {
+            return Err(Error::Output { t_s, source });
+        }
+        Ok(std::mem::take(&mut self.recorder.trajectory))
     }
 
     /// Ends the run: the trajectory, its turning metrics and the cost.
@@ -694,7 +699,7 @@ fn finite_command(joint: &str, command: &JointCommand) -> Result<(), Error> {
         if !v.is_finite() {
             return Err(Error::InvalidValue {
                 key: format!("command to `{joint}`: {key}"),
-                value: format!("{v}"),
+                value: tursiops_robot::shown_number(v),
                 reason: "must be finite".into(),
             });
         }

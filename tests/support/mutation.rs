@@ -3,6 +3,23 @@
 
 use proptest::prelude::*;
 
+/// The fuzz budget: cases per target, `TURSIOPS_FUZZ_CASES` or 4096 (what CI runs).
+pub const DEFAULT_FUZZ_CASES: u32 = 4096;
+
+/// The proptest configuration of every loader's fuzz target: [`DEFAULT_FUZZ_CASES`]
+/// cases, or as many as `TURSIOPS_FUZZ_CASES` says.
+#[must_use]
+pub fn fuzz_config() -> ProptestConfig {
+    let cases = std::env::var("TURSIOPS_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DEFAULT_FUZZ_CASES);
+    ProptestConfig {
+        cases,
+        ..ProptestConfig::default()
+    }
+}
+
 /// One edit of a text.
 #[derive(Debug, Clone)]
 pub enum Mutation {

@@ -1,5 +1,6 @@
 //! Fuzzing of the reference loader with proptest: arbitrary text and random mutations of
-//! the paper's reference file must load or fail with an error, never panic.
+//! the paper's reference file must load or fail with an error, never panic, for the fuzz
+//! budget of `tests/support/mutation.rs` (4096 cases per target in CI).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
@@ -13,6 +14,8 @@ mod mutation;
 use mutation::{apply, mutation};
 
 proptest! {
+    #![proptest_config(mutation::fuzz_config())]
+
     #[test]
     fn reference_loader_never_panics(m in prop::collection::vec(mutation(), 1..4)) {
         if let Ok(r) = Reference::from_toml(&apply(PAPER_REFERENCE, &m), Path::new("r.toml")) {

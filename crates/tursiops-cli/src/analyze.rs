@@ -2,9 +2,10 @@
 //!
 //! The CSV format: optional `# key=value` comment lines (`period_s`, `body_length_m`),
 //! then a header naming each column with its unit, then one row per sample. Columns
-//! recognised: time `t_s` / `t_ms` (or `t`, seconds), positions `x_m` / `x_mm` / `x_cm`
-//! and the same for `y` (or `x`, `y`, metres), and optionally the heading `yaw_rad` /
-//! `yaw_deg` (or `yaw`, radians). Other columns are ignored.
+//! recognised: time `t_s` / `time_s` / `t_ms`, positions `x_m` / `x_mm` / `x_cm` and the
+//! same for `y`, and optionally the heading `yaw_rad` / `yaw_deg`. Every one names its
+//! unit (a bare `t`, `x`, `y` or `yaw` is refused rather than guessed) and appears once.
+//! Other columns are ignored.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -26,13 +27,40 @@ pub struct Recorded {
     pub meta: HashMap<String, String>,
 }
 
-fn column(header: &[String], names: &[(&str, f64)]) -> Option<(usize, f64)> {
-    for (name, scale) in names {
-        if let Some(i) = header.iter().position(|h| h == name) {
-            return Some((i, *scale));
+/// The one column of `header` among `names` (each with its unit's scale to SI), if any.
+/// A quantity given twice, or a bare name without its unit, is refused.
+fn column(
+    header: &[String],
+    (bare, what): (&str, &str),
+    names: &[(&str, f64)],
+    path: &Path,
+) -> anyhow::Result<Option<(usize, f64)>> {
+    let mut found: Option<(usize, f64)> = None;
+    for (i, h) in header.iter().enumerate() {
+        if h == bare {
+            let units: Vec<&str> = names.iter().map(|(n, _)| *n).collect();
+            bail!(
+                "{}: column {} `{bare}` names no unit; call it {}",
+                path.display(),
+                i + 1,
+                units.join(" or ")
+            );
         }
+        let Some((_, scale)) = names.iter().find(|(n, _)| n == h) else {
+            continue;
+        };
+        if let Some((j, _)) = found {
+            bail!(
+                "{}: columns {} `{}` and {} `{h}` both give {what}; keep one",
+                path.display(),
+                j + 1,
+                header[j],
+                i + 1
+            );
+        }
+        found = Some((i, *scale));
     }
-    None
+    Ok(found)
 }
 
 pub fn read_csv(path: &Path) -> anyhow::Result<Recorded> {
@@ -150,32 +178,27 @@ fn parse_lines(
 
 /// The time, x, y and yaw columns a header names, with their units.
 fn columns_of(header: &[String], path: &Path) -> anyhow::Result<Columns> {
-    let need = |what: &str, names: &[(&str, f64)]| {
-        column(header, names).with_context(|| {
-            format!("{}: no {what} column; the header names the columns with units, e.g. t_s,x_m,y_m[,yaw_rad]", path.display())
+    let need = |(bare, what): (&str, &str), names: &[(&str, f64)]| {
+        column(header, (bare, what), names, path)?.with_context(|| {
+            format!(
+                "{}: no {what} column; the header names the columns with units, e.g. t_s,x_m,y_m[,yaw_rad]",
+                path.display()
+            )
         })
     };
     Ok(Columns {
         t: need(
-            "time",
-            &[("t_s", 1.0), ("t", 1.0), ("time_s", 1.0), ("t_ms", 1e-3)],
+            ("t", "time"),
+            &[("t_s", 1.0), ("time_s", 1.0), ("t_ms", 1e-3)],
         )?,
-        x: need(
-            "x",
-            &[("x_m", 1.0), ("x", 1.0), ("x_mm", 1e-3), ("x_cm", 1e-2)],
-        )?,
-        y: need(
-            "y",
-            &[("y_m", 1.0), ("y", 1.0), ("y_mm", 1e-3), ("y_cm", 1e-2)],
-        )?,
+        x: need(("x", "x"), &[("x_m", 1.0), ("x_mm", 1e-3), ("x_cm", 1e-2)])?,
+        y: need(("y", "y"), &[("y_m", 1.0), ("y_mm", 1e-3), ("y_cm", 1e-2)])?,
         yaw: column(
             header,
-            &[
-                ("yaw_rad", 1.0),
-                ("yaw", 1.0),
-                ("yaw_deg", std::f64::consts::PI / 180.0),
-            ],
-        ),
+            ("yaw", "yaw"),
+            &[("yaw_rad", 1.0), ("yaw_deg", std::f64::consts::PI / 180.0)],
+            path,
+        )?,
     })
 }
 
@@ -202,21 +225,36 @@ pub fn metrics_of(
     period: Option<f64>,
     body_length: Option<f64>,
 ) -> anyhow::Result<(TurningMetrics, f64, f64)> {
-    let meta = |k: &str| rec.meta.get(k).and_then(|v| v.parse::<f64>().ok());
-    let period_s = period.or_else(|| meta("period_s")).with_context(|| {
+    // Each value from its flag or else from the file's comment, refused in the words of
+    // where it came from (the comment's text as written).
+    let value = |flag: &str, given: Option<f64>, key: &str| -> anyhow::Result<Option<f64>> {
+        let (v, source) = match (given, rec.meta.get(key)) {
+            (Some(v), _) => (v, format!("{flag} {}", num(v))),
+            (None, Some(text)) => {
+                let source = format!(
+                    "{}: `# {key}={}`",
+                    path.display(),
+                    tursiops::robot::shown_text(text)
+                );
+                match text.trim().parse::<f64>() {
+                    Ok(v) => (v, source),
+                    Err(_) => bail!("{source}: not a number"),
+                }
+            }
+            (None, None) => return Ok(None),
+        };
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{source}: must be a finite positive number");
+        }
+        Ok(Some(v))
+    };
+    let period_s = value("--period", period, "period_s")?.with_context(|| {
         format!(
             "{}: no averaging period: give --period S (one gait cycle) or a `# period_s=` comment",
             path.display()
         )
     })?;
-    let body_length_m = body_length
-        .or_else(|| meta("body_length_m"))
-        .unwrap_or(1.011);
-    for (flag, v) in [("--period", period_s), ("--body-length", body_length_m)] {
-        if !(v.is_finite() && v > 0.0) {
-            bail!("{flag} {}: must be a finite positive number", num(v));
-        }
-    }
+    let body_length_m = value("--body-length", body_length, "body_length_m")?.unwrap_or(1.011);
     let m = turning_metrics(
         &Path2 {
             t: &rec.t,

@@ -487,8 +487,10 @@ pub struct SimulateArgs {
     pub json: bool,
     /// Turn to this world heading and hold it, degrees counter-clockwise from the start
     /// heading's x axis: the heading controller drives the head (and the pectoral fins
-    /// in hard turns) over the gait's caudal beat. Adds the heading error at the end,
-    /// the settling time into 3 deg and the overshoot to the output.
+    /// in hard turns, with the gait's fin stroke) over the gait's caudal beat. Prints the
+    /// closed-loop results: the heading error at the end, the settling time into 3 deg,
+    /// the overshoot, the clipped commands and the speed. Takes no --pattern or
+    /// --head-deg (the controller moves the head and fins).
     #[arg(
         long = "heading-deg",
         value_name = "DEG",

@@ -352,7 +352,12 @@ impl Case {
 
     /// The linearised cycle-averaged dynamics about this case's steady state.
     pub fn stability(&self) -> anyhow::Result<tursiops::Stability> {
-        Ok(self.simulation()?.stability()?)
+        match self.simulation()?.stability() {
+            Err(tursiops::Error::InvalidValue { key, reason, .. }) if key == "dynamics" => {
+                bail!("--six-dof: {reason}")
+            }
+            s => Ok(s?),
+        }
     }
 
     /// The case's simulation at `--control-rate` (checked), recording `record`: what the

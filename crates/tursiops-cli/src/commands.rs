@@ -5,8 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use serde_json::json;
+use tursiops::control::{Controller, HeadingController};
 use tursiops::robot::JointKind;
-use tursiops::{SimulationResult, Trajectory};
+use tursiops::{Simulation, SimulationResult};
 
 use crate::args::{BenchArgs, Cli, Command, RobotArgs, SimulateArgs, StabilityArgs};
 use crate::case::{Case, Lists, case, load_model_spec, load_robot, positive};
@@ -107,120 +108,69 @@ fn write_csv_row(
     writeln!(w)
 }
 
-/// Writes the trajectory as CSV (see [`write_csv_head`] and [`write_csv_row`]).
-pub fn write_trajectory_csv(
-    w: &mut dyn std::io::Write,
-    case: &Case,
-    t: &Trajectory,
+/// The sink that writes a streaming run's rows as CSV into `w` (the head before the
+/// first row), with the columns `record` asks for.
+pub fn csv_sink<'a>(
+    w: &'a mut (dyn std::io::Write + Send),
+    case: &'a Case,
     period_s: f64,
-    meta: &str,
-) -> std::io::Result<()> {
-    let attitude = !t.roll_rad.is_empty();
-    write_csv_head(
-        w,
-        case,
-        period_s,
-        meta,
-        attitude,
-        !t.joint_angle_rad.is_empty(),
-        &mut t.forces.iter().map(|c| c.name.as_str()),
-    )?;
-    for i in 0..t.len() {
+    meta: &'a str,
+    record: tursiops::Record,
+) -> tursiops::RowSink<'a> {
+    let mut head = false;
+    Box::new(move |row: &tursiops::RecordedRow<'_>| {
+        if !head {
+            head = true;
+            write_csv_head(
+                &mut *w,
+                case,
+                period_s,
+                meta,
+                record.attitude,
+                record.joints,
+                &mut row.forces.iter().map(|(n, _)| n.as_str()),
+            )?;
+        }
+        let [x, y, z] = row.position_m;
         write_csv_row(
-            w,
+            &mut *w,
             [
-                t.t_s[i],
-                t.x_m[i],
-                t.y_m[i],
-                t.z_m[i],
-                t.yaw_rad[i],
-                t.u_m_s[i],
-                t.v_m_s[i],
-                t.r_rad_s[i],
-                t.kinetic_energy_j[i],
+                row.t_s,
+                x,
+                y,
+                z,
+                row.yaw_rad,
+                row.u_m_s,
+                row.v_m_s,
+                row.r_rad_s,
+                row.kinetic_energy_j,
             ],
-            attitude.then(|| {
-                [
-                    t.roll_rad[i],
-                    t.pitch_rad[i],
-                    t.w_m_s[i],
-                    t.p_rad_s[i],
-                    t.q_rad_s[i],
-                ]
-            }),
-            &mut t
-                .joint_angle_rad
-                .iter()
-                .zip(&t.joint_rate_rad_s)
-                .map(|(a, r)| (a[i], r[i])),
-            &mut t.forces.iter().map(|c| &c.wrench[i]),
-        )?;
-    }
-    Ok(())
+            row.attitude,
+            &mut row.joints.iter().map(|m| (m.angle_rad, m.rate_rad_s)),
+            &mut row.forces.iter().map(|(_, wrench)| wrench),
+        )
+    })
 }
 
-/// Runs an open-loop `simulate` with its rows streamed into `--out` as they are made (the
-/// temporary file written exclusively and renamed at the end, as every output), so that
-/// memory does not grow with `--record`'s columns or the duration.
-fn simulate_streamed(
-    a: &SimulateArgs,
-    case: &Case,
+/// Runs `run` with `--out FILE` open for its rows (the temporary file written
+/// exclusively and renamed at the end, as every output), so that memory does not grow
+/// with `--record`'s columns or the duration. A failed write is reported with the time
+/// it happened at; a failed run leaves no file.
+pub fn streamed<T>(
     out: &Path,
     inputs: &[&Path],
-) -> anyhow::Result<SimulationResult> {
-    let sim = case.simulation()?.record(a.output.record.0);
+    run: impl FnOnce(&mut (dyn std::io::Write + Send)) -> Result<T, tursiops::Error>,
+) -> anyhow::Result<T> {
     let mut failure: Option<tursiops::Error> = None;
     let mut result = None;
-    let written = write_atomic_with("--out", out, inputs, |w| {
-        let run = (|| -> Result<SimulationResult, tursiops::Error> {
-            let mut run = sim.start()?;
-            let period_s = run.period_s();
-            let record = a.output.record.0;
-            let mut head = false;
-            run.stream(Box::new(move |row: &tursiops::RecordedRow<'_>| {
-                if !head {
-                    head = true;
-                    write_csv_head(
-                        &mut *w,
-                        case,
-                        period_s,
-                        "",
-                        record.attitude,
-                        record.joints,
-                        &mut row.forces.iter().map(|(n, _)| n.as_str()),
-                    )?;
-                }
-                let [x, y, z] = row.position_m;
-                write_csv_row(
-                    &mut *w,
-                    [
-                        row.t_s,
-                        x,
-                        y,
-                        z,
-                        row.yaw_rad,
-                        row.u_m_s,
-                        row.v_m_s,
-                        row.r_rad_s,
-                        row.kinetic_energy_j,
-                    ],
-                    row.attitude,
-                    &mut row.joints.iter().map(|m| (m.angle_rad, m.rate_rad_s)),
-                    &mut row.forces.iter().map(|(_, wrench)| wrench),
-                )
-            }))?;
-            run.run(&mut ())?;
-            run.finish()
-        })();
-        match run {
-            Ok(r) => {
-                result = Some(r);
-                Ok(())
-            }
-            Err(e) => {
-                failure = Some(e);
-                Err(std::io::Error::other("the simulation stopped"))
-            }
+    let written = write_atomic_with("--out", out, inputs, |w| match run(w) {
+        Ok(r) => {
+            result = Some(r);
+            Ok(())
+        }
+        Err(e) => {
+            failure = Some(e);
+            Err(std::io::Error::other("the simulation stopped"))
         }
     });
     match (failure, written, result) {
@@ -266,10 +216,16 @@ pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
+    // Checked whether or not a heading uses it: a value the run ignores is still refused.
+    positive("--control-rate", a.control_rate_hz)?;
+    if let Some(heading) = a.heading_deg {
+        crate::control::check_heading(a, &case, heading)?;
+        return Ok(case);
+    }
     // A setting the pattern does not use, given on the command line: said, not silently
     // dropped (the run is the same without it).
     let pattern = case.params.pattern;
-    if a.gait.head_deg.is_some() && h != 0.0 && !pattern.uses_head() && a.heading_deg.is_none() {
+    if a.gait.head_deg.is_some() && h != 0.0 && !pattern.uses_head() {
         eprintln!(
             "tursiops: warning: --head-deg {}: pattern {pattern} holds the head straight (Patterns III and IV offset it)",
             crate::output::num(h)
@@ -281,48 +237,81 @@ pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
             crate::output::num(f)
         );
     }
-    // Checked whether or not a heading uses it: a value the run ignores is still refused.
-    positive("--control-rate", a.control_rate_hz)?;
-    if let Some(heading) = a.heading_deg {
-        crate::control::check_heading(a, &case, heading)?;
-    }
     Ok(case)
+}
+
+/// What drives a `simulate` run: the simulation, and the heading controller when
+/// `--heading-deg` closes the loop.
+struct Plan {
+    sim: Simulation,
+    heading: Option<(f64, HeadingController)>,
+    /// The open loop's controller, which commands nothing.
+    open: (),
+}
+
+impl Plan {
+    fn new(a: &SimulateArgs, case: &Case) -> anyhow::Result<Plan> {
+        Ok(match a.heading_deg {
+            Some(deg) => Plan {
+                sim: case.controlled_simulation(a.control_rate_hz, a.output.record.0)?,
+                heading: Some((
+                    deg,
+                    crate::control::heading_controller(case, deg.to_radians())?,
+                )),
+                open: (),
+            },
+            None => Plan {
+                sim: case.simulation()?.record(a.output.record.0),
+                heading: None,
+                open: (),
+            },
+        })
+    }
+
+    /// The simulation and what controls it.
+    fn parts(&mut self) -> (&Simulation, &mut dyn Controller) {
+        let controller: &mut dyn Controller = match &mut self.heading {
+            Some((_, c)) => c,
+            None => &mut self.open,
+        };
+        (&self.sim, controller)
+    }
+
+    fn simulated(&self, a: &SimulateArgs, case: &Case, result: SimulationResult) -> Simulated {
+        let record = match self.heading {
+            Some((deg, _)) => {
+                SimRecord::Heading(crate::control::heading_record(a, case, deg, &result))
+            }
+            None => SimRecord::Open(case.record(&result)),
+        };
+        Simulated { result, record }
+    }
 }
 
 /// Runs a case of [`simulate_case`], recording the `--record` columns.
 pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<Simulated> {
-    if let Some(heading) = a.heading_deg {
-        return crate::control::run_heading(a, case, heading);
-    }
-    let result = case.simulation()?.record(a.output.record.0).run()?;
-    Ok(Simulated {
-        record: SimRecord::Open(case.record(&result)),
-        result,
-    })
+    let mut plan = Plan::new(a, case)?;
+    let (sim, controller) = plan.parts();
+    let result = sim.run_controlled(controller)?;
+    Ok(plan.simulated(a, case, result))
 }
 
 fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let case = simulate_case(&a)?;
     crate::control::record_needs_out(&a.output)?;
     let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
-    if let Some(out) = &a.output.out {
-        check_output("--out", out, &inputs)?;
-    }
     let s = match &a.output.out {
-        // Open loop: the rows streamed into the file as the run makes them.
-        Some(out) if a.heading_deg.is_none() => {
-            let result = simulate_streamed(&a, &case, out, &inputs)?;
-            Simulated {
-                record: SimRecord::Open(case.record(&result)),
-                result,
-            }
-        }
         Some(out) => {
-            let s = run_simulate(&a, &case)?;
-            write_atomic_with("--out", out, &inputs, |w| {
-                write_trajectory_csv(w, &case, &s.result.trajectory, s.result.period_s, "")
+            check_output("--out", out, &inputs)?;
+            let mut plan = Plan::new(&a, &case)?;
+            let (sim, controller) = plan.parts();
+            let result = streamed(out, &inputs, |w| {
+                let mut run = sim.start()?;
+                run.stream(csv_sink(w, &case, run.period_s(), "", a.output.record.0))?;
+                run.run(controller)?;
+                run.finish()
             })?;
-            s
+            plan.simulated(&a, &case, result)
         }
         None => run_simulate(&a, &case)?,
     };
@@ -386,6 +375,12 @@ struct ComponentRecord {
 }
 
 fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
+    if a.gait.integrator != crate::args::IntegratorArg::Rk4 {
+        bail!(
+            "--integrator {}: stability finds the cycle-averaged equilibrium by Newton's method from an RK4 run's last cycle; leave it out",
+            a.gait.integrator.kind().name()
+        );
+    }
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);

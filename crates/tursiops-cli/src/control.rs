@@ -4,22 +4,34 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
-use tursiops::Simulation;
 use tursiops::control::{HeadingController, HeadingGains, WaypointController, WaypointStatus};
 use tursiops::metrics::heading_response;
+use tursiops::{Pattern, Simulation, SimulationResult};
 
 use crate::args::{OutArgs, SimulateArgs, TrackArgs};
 use crate::case::{Case, case, positive};
-use crate::commands::{SimRecord, Simulated, print_record, single, write_trajectory_csv};
-use crate::output::{RunRecord, check_output, write_atomic_with};
+use crate::commands::{csv_sink, single};
+use crate::output::check_output;
 
 /// The settling band of `--heading-deg`, degrees.
 const BAND_DEG: f64 = 3.0;
 
+/// The `--json` record of `simulate --heading-deg`: the closed-loop results only (the
+/// controller, not a pattern, moves the head and the pectoral fins).
 #[derive(serde::Serialize)]
 pub struct HeadingRecord {
-    #[serde(flatten)]
-    pub run: RunRecord,
+    model: String,
+    integrator: String,
+    /// The frequency of the fins' stroke while the controller flaps them, Hz.
+    pectoral_frequency_hz: f64,
+    /// Mean speed over the run's settled part (see `simulate`), m/s.
+    speed_m_s: f64,
+    /// Signed mean surge over the same part, m/s.
+    surge_m_s: f64,
+    duration_s: f64,
+    dt_s: f64,
+    kinetic_energy_start_j: f64,
+    kinetic_energy_end_j: f64,
     heading_target_deg: f64,
     /// Target minus final heading, the short way, degrees.
     heading_error_deg: f64,
@@ -56,7 +68,9 @@ fn controlled<'c>(
     Ok((sim, inputs))
 }
 
-/// The checks of `--heading-deg H` and `--control-rate` before a run.
+/// The checks of `--heading-deg H` and `--control-rate` before a run: the heading within
+/// half a turn, enough controller calls, and no pattern or head offset (the controller
+/// moves the head and fins itself; their stroke is the case's).
 pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow::Result<()> {
     if !heading_deg.is_finite() {
         bail!("--heading-deg {heading_deg}: must be finite");
@@ -69,6 +83,10 @@ pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow:
             crate::output::num(same)
         );
     }
+    no_pattern(
+        case,
+        &format!("--heading-deg {}", crate::output::num(heading_deg)),
+    )?;
     let rate = positive("--control-rate", a.control_rate_hz)?;
     if rate * case.duration_s < 10.0 {
         bail!(
@@ -78,41 +96,77 @@ pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow:
             crate::output::num(10.0 / case.duration_s)
         );
     }
-    HeadingController::new(&case.robot, 0.0, HeadingGains::default()).context("--heading-deg")?;
+    heading_controller(case, 0.0)?;
     Ok(())
 }
 
-/// `simulate --heading-deg H`: the heading controller over the case's gait (checked by
-/// [`check_heading`]).
-pub fn run_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow::Result<Simulated> {
-    let sim = case.controlled_simulation(a.control_rate_hz, a.output.record.0)?;
-    let target = heading_deg.to_radians();
-    let mut controller = HeadingController::new(sim.robot(), target, HeadingGains::default())
-        .context("--heading-deg")?;
-    let result = sim.run_controlled(&mut controller)?;
+/// A controller steers with the head and the pectoral fins itself: a pattern or head
+/// offset it would ignore is refused (`what` names the flag that closes the loop).
+fn no_pattern(case: &Case, what: &str) -> anyhow::Result<()> {
+    let p = &case.params;
+    if p.pattern != Pattern::Straight || p.head_offset_rad != 0.0 {
+        bail!(
+            "{what}: the controller steers with the head and the pectoral fins itself, so pattern {} with a head offset of {} deg would be ignored; leave out --pattern and --head-deg",
+            p.pattern,
+            crate::output::num(crate::output::angle_deg(p.head_offset_rad))
+        );
+    }
+    Ok(())
+}
+
+/// The heading controller to `target_rad` with the case's robot, joint names and fin
+/// stroke.
+pub fn heading_controller(case: &Case, target_rad: f64) -> anyhow::Result<HeadingController> {
+    HeadingController::with_joints(
+        &case.robot,
+        target_rad,
+        HeadingGains::default(),
+        &case.joints,
+        case.params,
+    )
+    .context("--heading-deg")
+}
+
+/// The record of a `simulate --heading-deg H` run (checked by [`check_heading`]).
+pub fn heading_record(
+    a: &SimulateArgs,
+    case: &Case,
+    heading_deg: f64,
+    result: &SimulationResult,
+) -> HeadingRecord {
     let t = &result.trajectory;
+    let target = heading_deg.to_radians();
     let h = heading_response(&t.t_s, &t.yaw_rad, target, BAND_DEG.to_radians());
-    let record = HeadingRecord {
-        run: case.record(&result),
+    let run = case.record(result);
+    HeadingRecord {
+        model: run.model,
+        integrator: run.integrator,
+        pectoral_frequency_hz: run.pectoral_frequency_hz,
+        speed_m_s: run.speed_m_s,
+        surge_m_s: run.surge_m_s,
+        duration_s: run.duration_s,
+        dt_s: run.dt_s,
+        kinetic_energy_start_j: run.kinetic_energy_start_j,
+        kinetic_energy_end_j: run.kinetic_energy_end_j,
         heading_target_deg: heading_deg,
         heading_error_deg: h.final_error_rad.to_degrees(),
         settling_time_s: h.settling_time_s,
         overshoot_deg: h.overshoot_rad.to_degrees(),
         clipped_commands: result.clipped.total(),
         control_rate_hz: a.control_rate_hz,
-    };
-    Ok(Simulated {
-        result,
-        record: SimRecord::Heading(record),
-    })
+    }
 }
 
 /// The text output of `simulate --heading-deg`.
 pub fn print_heading(rec: &HeadingRecord) -> std::io::Result<()> {
-    print_record(&rec.run)?;
     outln!(
-        "  heading             target {:.2} deg, error at the end {:.2} deg",
+        "heading control to {:.2} deg, model {}, integrator {}",
         rec.heading_target_deg,
+        rec.model,
+        rec.integrator
+    );
+    outln!(
+        "  heading error       {:.2} deg at the end",
         rec.heading_error_deg
     );
     match rec.settling_time_s {
@@ -126,6 +180,17 @@ pub fn print_heading(rec: &HeadingRecord) -> std::io::Result<()> {
         ),
     }
     outln!("  clipped commands    {}", rec.clipped_commands);
+    outln!(
+        "  control             {} Hz, fin stroke {:.3} Hz",
+        crate::output::num(rec.control_rate_hz),
+        rec.pectoral_frequency_hz
+    );
+    outln!("  speed               {:.4} m/s", rec.speed_m_s);
+    outln!(
+        "  kinetic energy      {:.4} J -> {:.4} J",
+        rec.kinetic_energy_start_j,
+        rec.kinetic_energy_end_j
+    );
     Ok(())
 }
 
@@ -153,6 +218,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
     let case = base.with(f, h);
     let acceptance = positive("--acceptance-m", a.acceptance_m)?;
     let lookahead = positive("--lookahead-m", a.lookahead_m)?;
+    no_pattern(&case, "track")?;
     let (sim, inputs) = controlled(&case, &a.output, a.control_rate_hz)?;
     let mut controller = WaypointController::new(
         sim.robot(),
@@ -161,17 +227,38 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         lookahead,
         HeadingGains::default(),
     )
-    .context("--waypoints")?;
-    let mut run = sim.start()?;
-    while !run.is_finished() && !controller.is_done() {
-        run.control(&mut controller)?;
-        run.step()?;
-    }
+    .context("--waypoints")?
+    .steered_by(heading_controller(&case, 0.0)?);
+    // The course in the CSV's head, for `plot --trajectory` to draw.
+    let course: Vec<String> = a
+        .waypoints
+        .0
+        .iter()
+        .map(|w| format!("{},{}", w[0], w[1]))
+        .collect();
+    let meta = format!(" waypoints={}", course.join(";"));
+    let mut follow = |run: &mut tursiops::Stepper<'_>| -> Result<(), tursiops::Error> {
+        while !run.is_finished() && !controller.is_done() {
+            run.control(&mut controller)?;
+            run.step()?;
+        }
+        Ok(())
+    };
+    let (run_time_s, clipped, trajectory) = match &a.output.out {
+        Some(out) => crate::commands::streamed(out, &inputs, |w| {
+            let mut run = sim.start()?;
+            run.stream(csv_sink(w, &case, run.period_s(), &meta, a.output.record.0))?;
+            follow(&mut run)?;
+            Ok((run.time_s(), run.clipped().total(), run.into_trajectory()?))
+        })?,
+        None => {
+            let mut run = sim.start()?;
+            follow(&mut run)?;
+            (run.time_s(), run.clipped().total(), run.into_trajectory()?)
+        }
+    };
     let status: WaypointStatus = controller.status();
-    let time_s = status.finished_at_s.unwrap_or(run.time_s());
-    let clipped = run.clipped().total();
-    let period_s = run.period_s();
-    let trajectory = run.into_trajectory();
+    let time_s = status.finished_at_s.unwrap_or(run_time_s);
     let t = &trajectory;
     let mut length = 0.0;
     for i in 1..t.len() {
@@ -198,19 +285,6 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         integrator: case.integrator_name.to_string(),
         control_rate_hz: a.control_rate_hz,
     };
-    if let Some(out) = &a.output.out {
-        // The course, for `plot --trajectory` to draw.
-        let course: Vec<String> = a
-            .waypoints
-            .0
-            .iter()
-            .map(|w| format!("{},{}", w[0], w[1]))
-            .collect();
-        let meta = format!(" waypoints={}", course.join(";"));
-        write_atomic_with("--out", out, &inputs, |w| {
-            write_trajectory_csv(w, &case, &trajectory, period_s, &meta)
-        })?;
-    }
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&rec)?);
     } else {

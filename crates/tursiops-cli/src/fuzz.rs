@@ -1,7 +1,7 @@
 //! Fuzzing of the command line's own readers with proptest: the analyze CSV reader, the
 //! `--cases` reader and the comma-list flags must parse or fail with an error, never
-//! panic. CI runs the default 256 cases per target; a longer run:
-//! `PROPTEST_CASES=20000 cargo test --release -p tursiops-cli fuzz`.
+//! panic. Each target runs the fuzz budget of `tests/support/mutation.rs` (4096 cases in
+//! CI); a longer run: `TURSIOPS_FUZZ_CASES=100000 cargo test --release -p tursiops-cli fuzz`.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
@@ -37,6 +37,8 @@ fn list_flag(flag: &str, value: &str) {
 }
 
 proptest! {
+    #![proptest_config(mutation::fuzz_config())]
+
     #[test]
     fn analyze_reader_never_panics_on_mutated_csv(m in prop::collection::vec(mutation(), 1..5)) {
         analyze(&apply(TRAJECTORY, &m));

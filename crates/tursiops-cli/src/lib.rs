@@ -104,7 +104,7 @@ fn clap_message(e: &clap::Error) -> String {
         }
         _ => String::new(),
     };
-    format!("{line}{missing}{valid}")
+    tursiops::robot::shown_text(&format!("{line}{missing}{valid}"))
 }
 
 /// An error and its causes on one line.
@@ -122,5 +122,6 @@ fn one_line(e: &anyhow::Error) -> String {
         }
         out.push_str(&text);
     }
-    out.replace('\n', " ")
+    // One line, and no control character from a file's text reaching the terminal.
+    tursiops::robot::shown_text(&out.replace('\n', " "))
 }

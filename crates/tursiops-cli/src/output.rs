@@ -214,11 +214,7 @@ pub fn write_atomic_with(
 /// A number for a message: as written for ordinary magnitudes, in exponent form for
 /// huge and tiny ones (`1e300`, not three hundred digits).
 pub fn num(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
+    tursiops::robot::shown_number(v)
 }
 
 /// A finite value or `None` (JSON null).

@@ -276,6 +276,17 @@ fn csv_tables(text: &str, path: &Path) -> anyhow::Result<Vec<(String, toml::Tabl
                     n + 1
                 );
             }
+            for (i, k) in cells.iter().enumerate() {
+                if let Some(j) = cells[..i].iter().position(|c| c == k) {
+                    bail!(
+                        "{}: line {}: columns {} and {} are both `{k}`; keep one",
+                        path.display(),
+                        n + 1,
+                        j + 1,
+                        i + 1
+                    );
+                }
+            }
             header = Some(cells.iter().map(|c| c.to_string()).collect());
             continue;
         };

@@ -146,7 +146,7 @@ impl Dopri5 {
             if !(v.is_finite() && v > 0.0) {
                 return Err(DynamicsError::InvalidValue {
                     key: key.into(),
-                    value: format!("{v}"),
+                    value: tursiops_robot::shown_number(v),
                     reason: "must be finite and positive".into(),
                 });
             }

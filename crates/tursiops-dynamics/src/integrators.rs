@@ -268,7 +268,7 @@ where
     if !(dt.is_finite() && dt > 0.0) {
         return Err(DynamicsError::InvalidValue {
             key: "dt".into(),
-            value: format!("{dt}"),
+            value: tursiops_robot::shown_number(dt),
             reason: "the time step must be finite and positive".into(),
         });
     }

@@ -54,7 +54,7 @@ fn check_finite(key: &str, v: f64) -> Result<f64, GaitError> {
     } else {
         Err(GaitError::InvalidValue {
             key: key.into(),
-            value: format!("{v}"),
+            value: tursiops_robot::shown_number(v),
             reason: "must be finite".into(),
         })
     }
@@ -66,7 +66,7 @@ fn check_positive(key: &str, v: f64, max: f64) -> Result<f64, GaitError> {
     } else {
         Err(GaitError::InvalidValue {
             key: key.into(),
-            value: format!("{v}"),
+            value: tursiops_robot::shown_number(v),
             reason: format!("must be positive and at most {max}"),
         })
     }
@@ -78,7 +78,7 @@ fn check_non_negative(key: &str, v: f64) -> Result<f64, GaitError> {
     } else {
         Err(GaitError::InvalidValue {
             key: key.into(),
-            value: format!("{v}"),
+            value: tursiops_robot::shown_number(v),
             reason: "must be finite and not negative".into(),
         })
     }
@@ -229,7 +229,7 @@ impl PatternGait {
             let range = match drive {
                 Drive::Oscillate {
                     amplitude, bias, ..
-                } => [bias - amplitude, bias + amplitude],
+                } => [bias + amplitude, bias - amplitude],
                 Drive::Offset { angle } => [angle, angle],
             };
             check_limits(&robot.joints()[id.0], what, range)?;

@@ -58,19 +58,28 @@ impl std::fmt::Display for Pattern {
 
 impl FromStr for Pattern {
     type Err = GaitError;
+    /// The names the paper uses, exactly: `straight`, `I`, `II`, `III`, `IV` (the same in
+    /// files and on the command line).
     fn from_str(s: &str) -> Result<Pattern, GaitError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "straight" | "s" => Ok(Pattern::Straight),
-            "i" | "1" | "flapping" => Ok(Pattern::Flapping),
-            "ii" | "2" | "swinging" => Ok(Pattern::Swinging),
-            "iii" | "3" | "head" | "head-offset" => Ok(Pattern::HeadOffset),
-            "iv" | "4" | "head-and-fins" => Ok(Pattern::HeadAndFins),
-            _ => Err(GaitError::InvalidValue {
-                key: "pattern".into(),
-                value: s.to_string(),
-                reason: "expected one of straight, I, II, III, IV".into(),
-            }),
+        const NAMES: [(&str, Pattern); 5] = [
+            ("straight", Pattern::Straight),
+            ("I", Pattern::Flapping),
+            ("II", Pattern::Swinging),
+            ("III", Pattern::HeadOffset),
+            ("IV", Pattern::HeadAndFins),
+        ];
+        if let Some((_, p)) = NAMES.iter().find(|(n, _)| *n == s) {
+            return Ok(*p);
         }
+        let hint = NAMES
+            .iter()
+            .find(|(n, _)| n.eq_ignore_ascii_case(s.trim()))
+            .map_or(String::new(), |(n, _)| format!(" (written `{n}`)"));
+        Err(GaitError::InvalidValue {
+            key: "pattern".into(),
+            value: format!("{s:?}"),
+            reason: format!("expected one of straight, I, II, III, IV{hint}"),
+        })
     }
 }
 
@@ -87,13 +96,14 @@ pub enum Direction {
 
 impl FromStr for Direction {
     type Err = GaitError;
+    /// `left` or `right`, exactly (as `--direction` takes them).
     fn from_str(s: &str) -> Result<Direction, GaitError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "left" | "l" => Ok(Direction::Left),
-            "right" | "r" => Ok(Direction::Right),
+        match s {
+            "left" => Ok(Direction::Left),
+            "right" => Ok(Direction::Right),
             _ => Err(GaitError::InvalidValue {
                 key: "direction".into(),
-                value: s.to_string(),
+                value: format!("{s:?}"),
                 reason: "expected left or right".into(),
             }),
         }

@@ -82,7 +82,7 @@ impl SinusoidalGaitBuilder<'_> {
             if !v.is_finite() {
                 return Err(GaitError::InvalidValue {
                     key: format!("{name}.{key}"),
-                    value: format!("{v}"),
+                    value: tursiops_robot::shown_number(v),
                     reason: "must be finite".into(),
                 });
             }
@@ -90,21 +90,21 @@ impl SinusoidalGaitBuilder<'_> {
         if amplitude_rad < 0.0 {
             return Err(GaitError::InvalidValue {
                 key: format!("{name}.amplitude_rad"),
-                value: format!("{amplitude_rad}"),
+                value: tursiops_robot::shown_number(amplitude_rad),
                 reason: "must not be negative".into(),
             });
         }
         if !(frequency_hz.is_finite() && frequency_hz > 0.0) {
             return Err(GaitError::InvalidValue {
                 key: format!("{name}.frequency_hz"),
-                value: format!("{frequency_hz}"),
+                value: tursiops_robot::shown_number(frequency_hz),
                 reason: "must be finite and positive".into(),
             });
         }
         check_limits(
             &self.robot.joints()[joint.0],
             "amplitude + bias",
-            [bias_rad - amplitude_rad, bias_rad + amplitude_rad],
+            [bias_rad + amplitude_rad, bias_rad - amplitude_rad],
         )?;
         self.oscillators.push(Oscillator {
             joint,
@@ -127,7 +127,7 @@ impl SinusoidalGaitBuilder<'_> {
         if !(self.ramp_s.is_finite() && self.ramp_s >= 0.0) {
             return Err(GaitError::InvalidValue {
                 key: "ramp_s".into(),
-                value: format!("{}", self.ramp_s),
+                value: tursiops_robot::shown_number(self.ramp_s),
                 reason: "must be finite and not negative".into(),
             });
         }

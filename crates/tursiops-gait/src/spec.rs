@@ -77,7 +77,7 @@ impl GaitSpec {
             path: path.display().to_string(),
             message: tursiops_robot::toml_message(Some(text), &e),
         })?;
-        GaitSpec::from_file(file, base)
+        GaitSpec::from_file(file, path, base)
     }
 
     /// A gait table already parsed (a model file's `[gait_defaults]`) over `base`; `path`
@@ -94,16 +94,24 @@ impl GaitSpec {
                     path: path.display().to_string(),
                     message: tursiops_robot::toml_message(None, &e),
                 })?;
-        GaitSpec::from_file(file, base)
+        GaitSpec::from_file(file, path, base)
     }
 
-    fn from_file(file: GaitFile, base: GaitParams) -> Result<GaitSpec, GaitError> {
+    fn from_file(file: GaitFile, path: &Path, base: GaitParams) -> Result<GaitSpec, GaitError> {
         let mut p = base;
+        // The same names as the flags take, the file named in the message.
+        let in_file = |e: GaitError| match e {
+            GaitError::InvalidValue { key, value, reason } => GaitError::File {
+                path: path.display().to_string(),
+                message: format!("`{key}` = {value}: {reason}"),
+            },
+            e => e,
+        };
         if let Some(s) = &file.pattern {
-            p.pattern = s.parse()?;
+            p.pattern = s.parse().map_err(in_file)?;
         }
         if let Some(s) = &file.direction {
-            p.direction = s.parse()?;
+            p.direction = s.parse().map_err(in_file)?;
         }
         let deg = f64::to_radians;
         macro_rules! set {

@@ -320,10 +320,18 @@ impl ModelSpec {
     /// The most components a model file may have.
     pub const MAX_COMPONENTS: usize = 32;
 
-    /// A model file's components: at least one, at most [`ModelSpec::MAX_COMPONENTS`], and
+    /// A model file's name (printable) and components: at least one, at most [`ModelSpec::MAX_COMPONENTS`], and
     /// each type but `resistive` (which may cover different elements twice) at most once:
     /// a second one would count the same forces twice.
     fn check_components(&self) -> Result<(), HydroError> {
+        // The name is printed in every result: no control character may drive the terminal.
+        if self.name.is_empty() || self.name.chars().any(char::is_control) {
+            return Err(self.invalid_text(
+                "name",
+                &format!("{:?}", self.name),
+                "must be non-empty, without control characters",
+            ));
+        }
         let n = self.components.len();
         if n == 0 {
             return Err(self.invalid_text(
@@ -674,7 +682,7 @@ impl ModelSpec {
         HydroError::InvalidValue {
             path: self.path.clone(),
             key: key.to_string(),
-            value: format!("{v}"),
+            value: tursiops_robot::shown_number(v),
             reason: reason.to_string(),
         }
     }

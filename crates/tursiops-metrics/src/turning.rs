@@ -212,8 +212,9 @@ pub fn turning_metrics(
     let cycles = cycles_f as usize;
     if cycles < 2 {
         return Err(MetricsError::Input(format!(
-            "{span:.3} s of data hold fewer than two {:.3} s cycles",
-            opts.period_s
+            "{span:.3} s of data hold fewer than two {:.3} s cycles; the shortest that works is {:.3} s",
+            opts.period_s,
+            2.0 * opts.period_s
         )));
     }
     let bounds: Vec<f64> = (0..=cycles)

@@ -37,14 +37,14 @@ impl Tank {
             if !(s.is_finite() && s > 0.0) {
                 return Err(DynamicsError::InvalidValue {
                     key: format!("tank size {axis}"),
-                    value: format!("{s}"),
+                    value: tursiops_robot::shown_number(s),
                     reason: "must be finite and positive".into(),
                 });
             }
             if !self.centre_m[i].is_finite() {
                 return Err(DynamicsError::InvalidValue {
                     key: format!("tank centre {axis}"),
-                    value: format!("{}", self.centre_m[i]),
+                    value: tursiops_robot::shown_number(self.centre_m[i]),
                     reason: "must be finite".into(),
                 });
             }
@@ -68,7 +68,7 @@ impl Tank {
             if room < need {
                 return Err(DynamicsError::InvalidValue {
                     key: format!("tank size {axis}"),
-                    value: format!("{} m", self.size_m[i]),
+                    value: format!("{} m", tursiops_robot::shown_number(self.size_m[i])),
                     reason: format!(
                         "the robot ({length:.3} m long, {:.3} m high) does not fit: it needs {need:.3} m of water on each side of its start point along {axis}, and has {room:.3} m",
                         robot.body().height_m

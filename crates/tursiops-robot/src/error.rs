@@ -89,19 +89,7 @@ const MAX_TOML_MESSAGE: usize = 400;
 /// ```
 #[must_use]
 pub fn toml_message(text: Option<&str>, e: &toml::de::Error) -> String {
-    let what: String = e
-        .message()
-        .trim()
-        .chars()
-        .flat_map(|c| {
-            let escaped: Vec<char> = if c.is_control() {
-                c.escape_default().collect()
-            } else {
-                vec![c]
-            };
-            escaped
-        })
-        .collect();
+    let what = shown_text(e.message().trim());
     let what = match what.char_indices().nth(MAX_TOML_MESSAGE) {
         Some((cut, _)) => format!("{}...", &what[..cut]),
         None => what,
@@ -116,4 +104,45 @@ pub fn toml_message(text: Option<&str>, e: &toml::de::Error) -> String {
         }
         _ => what,
     }
+}
+
+/// A number for a message: as written for ordinary magnitudes, in exponent form for huge
+/// and tiny ones, so that a value of `1e300` reads `1e300`, not three hundred digits.
+///
+/// ```
+/// use tursiops_robot::shown_number;
+/// assert_eq!(shown_number(1e300), "1e300");
+/// assert_eq!(shown_number(-2.5e9), "-2.5e9");
+/// assert_eq!(shown_number(0.25), "0.25");
+/// assert_eq!(shown_number(f64::NAN), "NaN");
+/// ```
+#[must_use]
+pub fn shown_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Text from a file for a message: control characters (a newline, an ANSI escape)
+/// escaped, so that one error stays one line and a name cannot drive the terminal.
+///
+/// ```
+/// use tursiops_robot::shown_text;
+/// assert_eq!(shown_text("dolphin"), "dolphin");
+/// assert_eq!(shown_text("a\u{1b}[31mred"), "a\\u{1b}[31mred");
+/// ```
+#[must_use]
+pub fn shown_text(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect()
 }

@@ -23,7 +23,7 @@ mod spec;
 #[path = "../../../tests/support/mutation.rs"]
 mod test_mutation;
 
-pub use error::{RobotError, toml_message};
+pub use error::{RobotError, shown_number, shown_text, toml_message};
 pub use geometry::{CollisionShape, GeometrySummary};
 pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics};
 pub use robot::{

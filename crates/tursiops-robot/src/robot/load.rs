@@ -135,7 +135,7 @@ fn invalid(path: &Path, key: impl Into<String>, value: f64, reason: &str) -> Rob
     RobotError::InvalidValue {
         path: path.to_path_buf(),
         key: key.into(),
-        value: format!("{value}"),
+        value: crate::shown_number(value),
         reason: reason.to_string(),
     }
 }
@@ -527,6 +527,18 @@ fn build_tree(robot: Description<'_>, path: &Path) -> Result<(Vec<Link>, Vec<Joi
     };
     if robot.links.is_empty() {
         return Err(structure("the URDF has no links".into()));
+    }
+    // Names are printed in results and messages: none may carry a control character.
+    let names = std::iter::once(("robot", robot.name.as_ref()))
+        .chain(robot.links.iter().map(|l| ("link", l.name.as_ref())))
+        .chain(robot.joints.iter().map(|j| ("joint", j.name.as_ref())));
+    for (what, name) in names {
+        let name: &str = name;
+        if name.is_empty() || name.chars().any(char::is_control) {
+            return Err(structure(format!(
+                "{what} name {name:?} must be non-empty, without control characters"
+            )));
+        }
     }
     let mut name_index: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
     for (i, l) in robot.links.iter().enumerate() {

@@ -522,6 +522,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::test_mutation::fuzz_config())]
+
         #[test]
         fn mutated_urdfs_read_in_one_pass_agree_with_urdf_rs(m in prop::collection::vec(mutation(), 1..4), fish in any::<bool>()) {
             let text = apply(if fish { FISH } else { crate::DOLPHIN_URDF }, &m);
