@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
-use tursiops::gait::{Direction, GaitParams, GaitSpec, JointNames, PatternGait};
+use tursiops::gait::{
+    Direction, GaitError, GaitOverrides, GaitParams, GaitSpec, JointNames, PatternGait,
+};
 use tursiops::hydro::{ForceModel, ModelSpec};
 use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
@@ -64,6 +66,66 @@ impl SetupArgs {
     }
 }
 
+/// The gait settings the flags carry and the gait-file key of each: one table, read both
+/// ways (a flag's value into its key, a library error's key back to its flag).
+const GAIT_FLAGS: [(&str, &str); 13] = [
+    ("pattern", "--pattern"),
+    ("direction", "--direction"),
+    ("caudal_frequency_hz", "--caudal-freq"),
+    ("caudal_amplitude_deg", "--caudal-amp-deg"),
+    ("caudal_bias_deg", "--caudal-bias-deg"),
+    ("pectoral_frequency_hz", "--freq"),
+    ("flap_amplitude_deg", "--flap-amp-deg"),
+    ("swing_amplitude_deg", "--swing-amp-deg"),
+    ("outer_amplitude_ratio", "--outer-ratio"),
+    ("pectoral_phase_deg", "--phase-deg"),
+    ("pectoral_posture_deg", "--posture-deg"),
+    ("head_offset_deg", "--head-deg"),
+    ("ramp_s", "--ramp"),
+];
+
+/// The flag that sets gait-file key `key` (the key itself for one no flag sets).
+fn flag_of(key: &str) -> &str {
+    GAIT_FLAGS
+        .iter()
+        .find(|(k, _)| *k == key)
+        .map_or(key, |(_, f)| f)
+}
+
+/// A gait error about the flags' layer, in the flags' words.
+fn flag_error(e: GaitError) -> anyhow::Error {
+    match e {
+        GaitError::InvalidValue { key, value, reason } => {
+            anyhow::anyhow!("{} {value}: {reason}", flag_of(&key))
+        }
+        e => e.into(),
+    }
+}
+
+impl GaitArgs {
+    /// The gait settings of these flags as one layer over the files' (the swept `--freq`
+    /// and `--head-deg` are set per case).
+    pub fn overrides(&self) -> GaitOverrides {
+        GaitOverrides {
+            pattern: self.pattern,
+            direction: self.direction.map(|d| match d {
+                DirectionArg::Left => Direction::Left,
+                DirectionArg::Right => Direction::Right,
+            }),
+            caudal_frequency_hz: self.caudal_freq_hz,
+            caudal_amplitude_deg: self.caudal_amp_deg,
+            caudal_bias_deg: self.caudal_bias_deg,
+            flap_amplitude_deg: self.flap_amp_deg,
+            swing_amplitude_deg: self.swing_amp_deg,
+            outer_amplitude_ratio: self.outer_ratio,
+            pectoral_phase_deg: self.phase_deg,
+            pectoral_posture_deg: self.posture_deg,
+            ramp_s: self.ramp_s,
+            ..GaitOverrides::default()
+        }
+    }
+}
+
 /// Everything a simulating subcommand needs, validated.
 #[derive(Clone)]
 pub struct Case {
@@ -92,34 +154,52 @@ pub struct Lists {
 pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     let (robot, model) = a.setup.load()?;
     model.build(&robot)?;
-    // Gait parameters: defaults, then the model's calibrated `[gait_defaults]`, then a gait
-    // file, then flags.
-    let mut base = GaitParams::default();
-    if let Some(g) = &model.gait_defaults {
-        base = GaitSpec::from_table(g, model.path(), base)?.params;
-    }
-    let (mut params, joints) = match &a.gait {
-        Some(p) => {
-            let spec = GaitSpec::load_over(p, base)?;
-            (spec.params, spec.joints)
-        }
-        None => (base, JointNames::default()),
-    };
-    if let Some(p) = a.pattern {
-        params.pattern = p;
-    }
-    if let Some(d) = a.direction {
-        params.direction = match d {
-            DirectionArg::Left => Direction::Left,
-            DirectionArg::Right => Direction::Right,
-        };
-    }
     let duration_s = positive("--duration", a.duration_s)?;
     let dt_s = positive("--dt", a.dt_s)?;
     if dt_s > duration_s {
         bail!(
             "--dt {}: longer than --duration {}",
             num(dt_s),
+            num(duration_s)
+        );
+    }
+    // The gait in layers (one reader, `GaitOverrides`): the built-in defaults, the
+    // model's calibrated `[gait_defaults]`, a gait file, then the flags.
+    let model_layer = match &model.gait_defaults {
+        Some(g) => GaitOverrides::from_table(g, model.path())?,
+        None => GaitOverrides::default(),
+    };
+    let file_layer = match &a.gait {
+        Some(p) => GaitOverrides::load(p)?,
+        None => GaitOverrides::default(),
+    };
+    let flag_layer = a.overrides();
+    let mut gait = model_layer.apply(GaitSpec::default(), Some(model.path()))?;
+    if let Some(p) = &a.gait {
+        gait = file_layer.apply(gait, Some(p))?;
+    }
+    let GaitSpec { params, joints } = flag_layer.apply(gait, None).map_err(flag_error)?;
+    let model_path = model.path().to_path_buf();
+    // Where a setting came from, for a message about it: its flag, else the file that set
+    // it; `None` for a built-in default.
+    let source = |key: &str, flag: Option<f64>| -> Option<String> {
+        match (flag, &a.gait) {
+            (Some(v), _) => Some(format!("{} {}", flag_of(key), num(v))),
+            (None, Some(g)) if file_layer.value(key).is_some() => {
+                Some(format!("{}: {key}", g.display()))
+            }
+            _ if model_layer.value(key).is_some() => {
+                Some(format!("{}: {key}", model_path.display()))
+            }
+            _ => None,
+        }
+    };
+    // A ramp someone asked for that outlasts the run.
+    if params.ramp_s > duration_s
+        && let Some(from) = source("ramp_s", a.ramp_s)
+    {
+        bail!(
+            "{from}: longer than the run (--duration {} s): the gait would never reach its amplitudes",
             num(duration_s)
         );
     }
@@ -131,83 +211,6 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         Some(v) => v.clone(),
         None => vec![angle_deg(params.head_offset_rad)],
     };
-    if let Some(v) = a.caudal_freq_hz {
-        params.caudal_frequency_hz = positive("--caudal-freq", v)?;
-    }
-    // Each flag checked in its own units, so that the message names what was typed.
-    let set = |flag: &str, v: Option<f64>, target: &mut f64, scale: f64, amplitude: bool| {
-        if let Some(v) = v {
-            if !v.is_finite() || (amplitude && v < 0.0) {
-                bail!(
-                    "{flag} {}: must be finite{}",
-                    num(v),
-                    if amplitude { " and not negative" } else { "" }
-                );
-            }
-            *target = v * scale;
-        }
-        Ok(())
-    };
-    let rad = std::f64::consts::PI / 180.0;
-    set(
-        "--caudal-amp-deg",
-        a.caudal_amp_deg,
-        &mut params.caudal_amplitude_rad,
-        rad,
-        true,
-    )?;
-    set(
-        "--caudal-bias-deg",
-        a.caudal_bias_deg,
-        &mut params.caudal_bias_rad,
-        rad,
-        false,
-    )?;
-    set(
-        "--flap-amp-deg",
-        a.flap_amp_deg,
-        &mut params.flap_amplitude_rad,
-        rad,
-        true,
-    )?;
-    set(
-        "--swing-amp-deg",
-        a.swing_amp_deg,
-        &mut params.swing_amplitude_rad,
-        rad,
-        true,
-    )?;
-    set(
-        "--posture-deg",
-        a.posture_deg,
-        &mut params.pectoral_posture_rad,
-        rad,
-        false,
-    )?;
-    set(
-        "--phase-deg",
-        a.phase_deg,
-        &mut params.pectoral_phase_rad,
-        rad,
-        false,
-    )?;
-    set(
-        "--outer-ratio",
-        a.outer_ratio,
-        &mut params.outer_amplitude_ratio,
-        1.0,
-        true,
-    )?;
-    set("--ramp", a.ramp_s, &mut params.ramp_s, 1.0, true)?;
-    if let Some(ramp) = a.ramp_s
-        && ramp > duration_s
-    {
-        bail!(
-            "--ramp {}: longer than the run (--duration {} s): the gait would never reach its amplitudes",
-            num(ramp),
-            num(duration_s)
-        );
-    }
     // A fin frequency given on the command line whose one cycle outlasts the run.
     if let Some(f) = a
         .freq
@@ -275,10 +278,10 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
     };
     // Validate every combination against the robot now, so that errors name the values.
     // A frequency that is not a flag's came from the gait file or the model's defaults.
-    let freq_source = match (&a.freq, &a.gait) {
-        (Some(_), _) => "--freq".to_string(),
-        (None, Some(g)) => format!("{}: pectoral_frequency_hz", g.display()),
-        (None, None) => format!("{}: pectoral_frequency_hz", base.model.path().display()),
+    let freq_source = match &a.freq {
+        Some(_) => "--freq".to_string(),
+        None => source("pectoral_frequency_hz", None)
+            .unwrap_or_else(|| "pectoral_frequency_hz".to_string()),
     };
     check_size(duration_s, dt_s)?;
     for &f in &freq_hz {

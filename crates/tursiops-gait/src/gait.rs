@@ -98,7 +98,11 @@ impl PatternGait {
         names: &JointNames,
     ) -> Result<PatternGait, GaitError> {
         let p = params;
-        check_positive("caudal_frequency_hz", p.caudal_frequency_hz, 20.0)?;
+        check_positive(
+            "caudal_frequency_hz",
+            p.caudal_frequency_hz,
+            crate::MAX_CAUDAL_FREQUENCY_HZ,
+        )?;
         check_non_negative("caudal_amplitude_rad", p.caudal_amplitude_rad)?;
         check_non_negative("flap_amplitude_rad", p.flap_amplitude_rad)?;
         check_non_negative("swing_amplitude_rad", p.swing_amplitude_rad)?;
@@ -113,7 +117,11 @@ impl PatternGait {
         check_finite("caudal_bias_rad", p.caudal_bias_rad)?;
         check_finite("head_offset_rad", p.head_offset_rad)?;
         if p.pattern.uses_fins() {
-            check_positive("pectoral_frequency_hz", p.pectoral_frequency_hz, 10.0)?;
+            check_positive(
+                "pectoral_frequency_hz",
+                p.pectoral_frequency_hz,
+                crate::MAX_PECTORAL_FREQUENCY_HZ,
+            )?;
         }
         let find = |name: &str| {
             robot

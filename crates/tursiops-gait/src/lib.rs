@@ -24,8 +24,8 @@ mod waveform;
 
 pub use error::GaitError;
 pub use gait::PatternGait;
-pub use params::{GaitParams, JointNames};
+pub use params::{GaitParams, JointNames, MAX_CAUDAL_FREQUENCY_HZ, MAX_PECTORAL_FREQUENCY_HZ};
 pub use pattern::{Direction, Pattern};
 pub use sinusoid::{SinusoidalGait, SinusoidalGaitBuilder};
-pub use spec::GaitSpec;
+pub use spec::{GaitOverrides, GaitSpec, JointOverrides};
 pub use waveform::common_period_s;

@@ -60,6 +60,12 @@ pub struct GaitParams {
     pub ramp_s: f64,
 }
 
+/// The highest caudal beat frequency a gait may ask for, Hz.
+pub const MAX_CAUDAL_FREQUENCY_HZ: f64 = 20.0;
+
+/// The highest pectoral fin frequency a gait may ask for, Hz.
+pub const MAX_PECTORAL_FREQUENCY_HZ: f64 = 10.0;
+
 /// The default force model, whose `[gait_defaults]` hold the gait it was calibrated with
 /// (the amplitudes the paper does not give): [`GaitParams::default`] reads them from here.
 const DEFAULT_MODEL: &str = include_str!("../../../models/paper-quasi-steady.toml");

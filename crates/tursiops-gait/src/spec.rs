@@ -16,43 +16,253 @@
 
 use std::path::Path;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::GaitError;
-use crate::params::{GaitParams, JointNames};
+use crate::params::{GaitParams, JointNames, MAX_CAUDAL_FREQUENCY_HZ, MAX_PECTORAL_FREQUENCY_HZ};
+use crate::pattern::{Direction, Pattern};
 
-#[derive(Debug, Deserialize, Default)]
+/// One layer of a gait: the keys of a gait file (or of a model's `[gait_defaults]`), each
+/// optional, in the file's units (degrees where the key says so). A gait is built as
+/// layers over a base ([`GaitOverrides::apply`]): the built-in defaults, the model's
+/// `[gait_defaults]`, a gait file, then a program's or the command line's own settings.
+/// This type is the only reader of those keys; every value present is checked, whether
+/// or not the pattern uses it.
+///
+/// ```
+/// use std::path::Path;
+/// use tursiops_gait::{GaitOverrides, GaitSpec, Pattern};
+/// let file = GaitOverrides::from_toml("pattern = \"III\"\nhead_offset_deg = 20\n", Path::new("g.toml"))?;
+/// let gait = file.apply(GaitSpec::default(), Some(Path::new("g.toml")))?;
+/// assert_eq!(gait.params.pattern, Pattern::HeadOffset);
+/// assert!((gait.params.head_offset_rad - 20f64.to_radians()).abs() < 1e-15);
+/// let bad = GaitOverrides { ramp_s: Some(-1.0), ..GaitOverrides::default() };
+/// assert!(bad.apply(GaitSpec::default(), None).is_err());
+/// # Ok::<(), tursiops_gait::GaitError>(())
+/// ```
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct GaitFile {
-    pattern: Option<String>,
-    direction: Option<String>,
-    caudal_frequency_hz: Option<f64>,
-    caudal_amplitude_deg: Option<f64>,
-    caudal_bias_deg: Option<f64>,
-    pectoral_frequency_hz: Option<f64>,
-    flap_amplitude_deg: Option<f64>,
-    swing_amplitude_deg: Option<f64>,
-    outer_amplitude_ratio: Option<f64>,
-    pectoral_phase_deg: Option<f64>,
-    swing_bias_deg: Option<f64>,
-    pectoral_posture_deg: Option<f64>,
-    outer_posture_deg: Option<f64>,
-    head_offset_deg: Option<f64>,
-    ramp_s: Option<f64>,
-    joints: Option<JointsFile>,
+#[allow(missing_docs)] // each field is the gait-file key of the same name (module docs)
+pub struct GaitOverrides {
+    pub pattern: Option<Pattern>,
+    pub direction: Option<Direction>,
+    pub caudal_frequency_hz: Option<f64>,
+    pub caudal_amplitude_deg: Option<f64>,
+    pub caudal_bias_deg: Option<f64>,
+    pub pectoral_frequency_hz: Option<f64>,
+    pub flap_amplitude_deg: Option<f64>,
+    pub swing_amplitude_deg: Option<f64>,
+    pub outer_amplitude_ratio: Option<f64>,
+    pub pectoral_phase_deg: Option<f64>,
+    pub swing_bias_deg: Option<f64>,
+    pub pectoral_posture_deg: Option<f64>,
+    pub outer_posture_deg: Option<f64>,
+    pub head_offset_deg: Option<f64>,
+    pub ramp_s: Option<f64>,
+    /// Joint names for another robot.
+    pub joints: Option<JointOverrides>,
 }
 
-#[derive(Debug, Deserialize, Default)]
+/// The `[joints]` table of a gait file: the names of the joints a pattern drives.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct JointsFile {
-    caudal: Option<String>,
-    head_yaw: Option<String>,
-    swing: Option<[String; 2]>,
-    flap: Option<[String; 2]>,
+pub struct JointOverrides {
+    /// The caudal joint.
+    pub caudal: Option<String>,
+    /// The head-yaw joint.
+    pub head_yaw: Option<String>,
+    /// The left and right swing joints.
+    pub swing: Option<[String; 2]>,
+    /// The left and right flap joints.
+    pub flap: Option<[String; 2]>,
 }
 
-/// A parsed gait file: parameters and joint names.
-#[derive(Clone, Debug, PartialEq)]
+/// What a numeric gait key may hold.
+#[derive(Clone, Copy)]
+enum Rule {
+    /// Any finite value.
+    Finite,
+    /// Finite and not negative (amplitudes, ratios, durations).
+    NotNegative,
+    /// Positive and at most this (frequencies).
+    Positive(f64),
+}
+
+impl GaitOverrides {
+    /// Parses a gait file's text; `path` labels errors.
+    pub fn from_toml(text: &str, path: &Path) -> Result<GaitOverrides, GaitError> {
+        toml::from_str(text).map_err(|e| GaitError::File {
+            path: path.display().to_string(),
+            message: tursiops_robot::toml_message(Some(text), &e),
+        })
+    }
+
+    /// A gait table already parsed (a model file's `[gait_defaults]`); `path` labels errors.
+    pub fn from_table(table: &toml::Table, path: &Path) -> Result<GaitOverrides, GaitError> {
+        toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| GaitError::File {
+                path: path.display().to_string(),
+                message: tursiops_robot::toml_message(None, &e),
+            })
+    }
+
+    /// Reads and parses a gait file.
+    pub fn load(path: impl AsRef<Path>) -> Result<GaitOverrides, GaitError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| GaitError::File {
+            path: path.display().to_string(),
+            message: format!("cannot read: {e}"),
+        })?;
+        GaitOverrides::from_toml(&text, path)
+    }
+
+    /// The numeric keys present, with their rules, in the file's order of keys.
+    fn numbers(&self) -> [(&'static str, Option<f64>, Rule); 13] {
+        use Rule::{Finite, NotNegative, Positive};
+        [
+            (
+                "caudal_frequency_hz",
+                self.caudal_frequency_hz,
+                Positive(MAX_CAUDAL_FREQUENCY_HZ),
+            ),
+            (
+                "caudal_amplitude_deg",
+                self.caudal_amplitude_deg,
+                NotNegative,
+            ),
+            ("caudal_bias_deg", self.caudal_bias_deg, Finite),
+            (
+                "pectoral_frequency_hz",
+                self.pectoral_frequency_hz,
+                Positive(MAX_PECTORAL_FREQUENCY_HZ),
+            ),
+            ("flap_amplitude_deg", self.flap_amplitude_deg, NotNegative),
+            ("swing_amplitude_deg", self.swing_amplitude_deg, NotNegative),
+            (
+                "outer_amplitude_ratio",
+                self.outer_amplitude_ratio,
+                NotNegative,
+            ),
+            ("pectoral_phase_deg", self.pectoral_phase_deg, Finite),
+            ("swing_bias_deg", self.swing_bias_deg, Finite),
+            ("pectoral_posture_deg", self.pectoral_posture_deg, Finite),
+            ("outer_posture_deg", self.outer_posture_deg, Finite),
+            ("head_offset_deg", self.head_offset_deg, Finite),
+            ("ramp_s", self.ramp_s, NotNegative),
+        ]
+    }
+
+    /// The value of numeric key `key` in this layer, if the layer sets it.
+    #[must_use]
+    pub fn value(&self, key: &str) -> Option<f64> {
+        self.numbers()
+            .iter()
+            .find(|(k, _, _)| *k == key)
+            .and_then(|(_, v, _)| *v)
+    }
+
+    /// Checks every value present against its key's range (whether or not a pattern uses
+    /// it). With `source`, an error is a [`GaitError::File`] naming it; without, a
+    /// [`GaitError::InvalidValue`] whose key is the gait-file key (a program maps it to
+    /// its own name for the setting).
+    ///
+    /// # Errors
+    /// The first value out of its range.
+    pub fn check(&self, source: Option<&Path>) -> Result<(), GaitError> {
+        for (key, v, rule) in self.numbers() {
+            let Some(v) = v else { continue };
+            let reason = match rule {
+                Rule::Finite if !v.is_finite() => "must be finite".to_string(),
+                Rule::NotNegative if !(v.is_finite() && v >= 0.0) => {
+                    "must be finite and not negative".to_string()
+                }
+                Rule::Positive(max) if !(v.is_finite() && v > 0.0 && v <= max) => {
+                    format!("must be positive and at most {max}")
+                }
+                _ => continue,
+            };
+            let value = tursiops_robot::shown_number(v);
+            return Err(match source {
+                Some(path) => GaitError::File {
+                    path: path.display().to_string(),
+                    message: format!("`{key}` = {value}: {reason}"),
+                },
+                None => GaitError::InvalidValue {
+                    key: key.into(),
+                    value,
+                    reason,
+                },
+            });
+        }
+        Ok(())
+    }
+
+    /// This layer over `base`: every key present replaces the base's value, after
+    /// [`check`](GaitOverrides::check) (`source` labels its errors).
+    ///
+    /// # Errors
+    /// As [`check`](GaitOverrides::check).
+    pub fn apply(&self, base: GaitSpec, source: Option<&Path>) -> Result<GaitSpec, GaitError> {
+        self.check(source)?;
+        let GaitSpec {
+            params: mut p,
+            mut joints,
+        } = base;
+        if let Some(v) = self.pattern {
+            p.pattern = v;
+        }
+        if let Some(v) = self.direction {
+            p.direction = v;
+        }
+        let deg = f64::to_radians;
+        macro_rules! set {
+            ($field:ident, $key:ident) => {
+                if let Some(v) = self.$key {
+                    p.$field = v;
+                }
+            };
+            ($field:ident, $key:ident, deg) => {
+                if let Some(v) = self.$key {
+                    p.$field = deg(v);
+                }
+            };
+        }
+        set!(caudal_frequency_hz, caudal_frequency_hz);
+        set!(caudal_amplitude_rad, caudal_amplitude_deg, deg);
+        set!(caudal_bias_rad, caudal_bias_deg, deg);
+        set!(pectoral_frequency_hz, pectoral_frequency_hz);
+        set!(flap_amplitude_rad, flap_amplitude_deg, deg);
+        set!(swing_amplitude_rad, swing_amplitude_deg, deg);
+        set!(outer_amplitude_ratio, outer_amplitude_ratio);
+        set!(pectoral_phase_rad, pectoral_phase_deg, deg);
+        set!(swing_bias_rad, swing_bias_deg, deg);
+        set!(pectoral_posture_rad, pectoral_posture_deg, deg);
+        if let Some(v) = self.outer_posture_deg {
+            p.outer_posture_rad = Some(deg(v));
+        }
+        set!(head_offset_rad, head_offset_deg, deg);
+        set!(ramp_s, ramp_s);
+        if let Some(j) = &self.joints {
+            if let Some(v) = &j.caudal {
+                joints.caudal.clone_from(v);
+            }
+            if let Some(v) = &j.head_yaw {
+                joints.head_yaw.clone_from(v);
+            }
+            if let Some(v) = &j.swing {
+                joints.swing.clone_from(v);
+            }
+            if let Some(v) = &j.flap {
+                joints.flap.clone_from(v);
+            }
+        }
+        Ok(GaitSpec { params: p, joints })
+    }
+}
+
+/// A gait: parameters and joint names.
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct GaitSpec {
     /// The parameters (SI units).
     pub params: GaitParams,
@@ -73,11 +283,7 @@ impl GaitSpec {
         path: &Path,
         base: GaitParams,
     ) -> Result<GaitSpec, GaitError> {
-        let file: GaitFile = toml::from_str(text).map_err(|e| GaitError::File {
-            path: path.display().to_string(),
-            message: tursiops_robot::toml_message(Some(text), &e),
-        })?;
-        GaitSpec::from_file(file, path, base)
+        GaitOverrides::from_toml(text, path)?.apply(GaitSpec::over(base), Some(path))
     }
 
     /// A gait table already parsed (a model file's `[gait_defaults]`) over `base`; `path`
@@ -87,76 +293,16 @@ impl GaitSpec {
         path: &Path,
         base: GaitParams,
     ) -> Result<GaitSpec, GaitError> {
-        let file: GaitFile =
-            toml::Value::Table(table.clone())
-                .try_into()
-                .map_err(|e: toml::de::Error| GaitError::File {
-                    path: path.display().to_string(),
-                    message: tursiops_robot::toml_message(None, &e),
-                })?;
-        GaitSpec::from_file(file, path, base)
+        GaitOverrides::from_table(table, path)?.apply(GaitSpec::over(base), Some(path))
     }
 
-    fn from_file(file: GaitFile, path: &Path, base: GaitParams) -> Result<GaitSpec, GaitError> {
-        let mut p = base;
-        // The same names as the flags take, the file named in the message.
-        let in_file = |e: GaitError| match e {
-            GaitError::InvalidValue { key, value, reason } => GaitError::File {
-                path: path.display().to_string(),
-                message: format!("`{key}` = {value}: {reason}"),
-            },
-            e => e,
-        };
-        if let Some(s) = &file.pattern {
-            p.pattern = s.parse().map_err(in_file)?;
+    /// `params` with the default joint names.
+    #[must_use]
+    pub fn over(params: GaitParams) -> GaitSpec {
+        GaitSpec {
+            params,
+            joints: JointNames::default(),
         }
-        if let Some(s) = &file.direction {
-            p.direction = s.parse().map_err(in_file)?;
-        }
-        let deg = f64::to_radians;
-        macro_rules! set {
-            ($field:ident, $key:ident) => {
-                if let Some(v) = file.$key {
-                    p.$field = v;
-                }
-            };
-            ($field:ident, $key:ident, deg) => {
-                if let Some(v) = file.$key {
-                    p.$field = deg(v);
-                }
-            };
-        }
-        set!(caudal_frequency_hz, caudal_frequency_hz);
-        set!(caudal_amplitude_rad, caudal_amplitude_deg, deg);
-        set!(caudal_bias_rad, caudal_bias_deg, deg);
-        set!(pectoral_frequency_hz, pectoral_frequency_hz);
-        set!(flap_amplitude_rad, flap_amplitude_deg, deg);
-        set!(swing_amplitude_rad, swing_amplitude_deg, deg);
-        set!(outer_amplitude_ratio, outer_amplitude_ratio);
-        set!(pectoral_phase_rad, pectoral_phase_deg, deg);
-        set!(swing_bias_rad, swing_bias_deg, deg);
-        set!(pectoral_posture_rad, pectoral_posture_deg, deg);
-        if let Some(v) = file.outer_posture_deg {
-            p.outer_posture_rad = Some(deg(v));
-        }
-        set!(head_offset_rad, head_offset_deg, deg);
-        set!(ramp_s, ramp_s);
-        let mut joints = JointNames::default();
-        if let Some(j) = file.joints {
-            if let Some(v) = j.caudal {
-                joints.caudal = v;
-            }
-            if let Some(v) = j.head_yaw {
-                joints.head_yaw = v;
-            }
-            if let Some(v) = j.swing {
-                joints.swing = v;
-            }
-            if let Some(v) = j.flap {
-                joints.flap = v;
-            }
-        }
-        Ok(GaitSpec { params: p, joints })
     }
 
     /// The value of the numeric gait-file key `key` in `params`, in the file's units
@@ -193,10 +339,6 @@ impl GaitSpec {
     /// Reads and parses a gait file over `base`.
     pub fn load_over(path: impl AsRef<Path>, base: GaitParams) -> Result<GaitSpec, GaitError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| GaitError::File {
-            path: path.display().to_string(),
-            message: format!("cannot read: {e}"),
-        })?;
-        GaitSpec::from_toml_over(&text, path, base)
+        GaitOverrides::load(path)?.apply(GaitSpec::over(base), Some(path))
     }
 }
