@@ -99,6 +99,7 @@
 pub mod control;
 mod error;
 mod simulation;
+pub mod spec;
 pub mod work_precision;
 
 pub use error::Error;

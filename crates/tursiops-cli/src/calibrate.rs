@@ -34,7 +34,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     // fitting start.
     let mut inputs: Vec<PathBuf> = vec![a.data.clone()];
     inputs.extend(robot.files().iter().cloned());
-    inputs.extend(a.setup.model.file().cloned());
+    inputs.extend(a.setup.model.file().map(std::path::Path::to_path_buf));
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     if let Some(out) = &a.out {
         check_output("--out", out, &inputs)?;

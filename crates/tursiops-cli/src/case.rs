@@ -10,9 +10,10 @@ use tursiops::gait::{
 use tursiops::hydro::{ForceModel, ModelSpec};
 use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
+use tursiops::spec::{LoadedSpec, SimulationSpec};
 use tursiops::{Simulation, SimulationResult};
 
-use crate::args::{DirectionArg, GaitArgs, IntegratorArg, SetupArgs};
+use crate::args::{DirectionArg, GaitArgs, SetupArgs};
 use crate::output::{RunRecord, angle_deg, finite, num};
 use crate::values::{ModelArg, TankArg};
 
@@ -24,11 +25,7 @@ pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
 }
 
 pub fn load_model_spec(model: &ModelArg) -> anyhow::Result<ModelSpec> {
-    Ok(match model {
-        ModelArg::Paper => ModelSpec::paper()?,
-        ModelArg::None => ModelSpec::none(),
-        ModelArg::File(p) => ModelSpec::load(p)?,
-    })
+    Ok(model.load()?)
 }
 
 pub fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
@@ -102,7 +99,60 @@ fn flag_error(e: GaitError) -> anyhow::Error {
     }
 }
 
+/// The spec fields the flags set that are not gait keys, and their flags.
+const SPEC_FLAGS: [(&str, &str); 8] = [
+    ("duration_s", "--duration"),
+    ("dt_s", "--dt"),
+    ("rtol", "--rtol"),
+    ("atol", "--atol"),
+    ("initial_twist", "--initial-twist"),
+    ("tank", "--tank"),
+    ("tank_size_m", "--tank"),
+    ("control_rate_hz", "--control-rate"),
+];
+
+/// A library error about a spec field or a gait key of the flags' layer, in the flags'
+/// words (`--dt 0.5: ...`); any other error as it is.
+pub fn spec_error(e: tursiops::Error) -> anyhow::Error {
+    match e {
+        tursiops::Error::InvalidValue { key, value, reason } => {
+            // `initial_twist[2]` is the field `initial_twist`.
+            let field = key.split('[').next().unwrap_or(&key);
+            match SPEC_FLAGS.iter().find(|(k, _)| *k == field) {
+                Some((_, flag)) => anyhow::anyhow!("{flag} {value}: {reason}"),
+                None => tursiops::Error::InvalidValue { key, value, reason }.into(),
+            }
+        }
+        tursiops::Error::Gait(e) => flag_error(e),
+        e => e.into(),
+    }
+}
+
 impl GaitArgs {
+    /// The simulation these flags describe (the swept `--freq` and `--head-deg` aside),
+    /// as the library's spec.
+    pub fn spec(&self) -> SimulationSpec {
+        SimulationSpec {
+            robot: self.setup.robot.clone(),
+            model: self.setup.model.clone(),
+            gait_file: self.gait.clone(),
+            gait: self.overrides(),
+            integrator: self.integrator.kind(),
+            rtol: self.rtol,
+            atol: self.atol,
+            duration_s: self.duration_s,
+            dt_s: self.dt_s,
+            six_dof: self.six_dof,
+            munk_moment: !self.no_munk,
+            initial_twist: self.initial_twist.map_or([0.0; 6], |t| t.0),
+            tank_size_m: self.tank.map(|t| match t {
+                TankArg::Paper => Tank::paper().size_m,
+                TankArg::Size(size_m) => size_m,
+            }),
+            ..SimulationSpec::default()
+        }
+    }
+
     /// The gait settings of these flags as one layer over the files' (the swept `--freq`
     /// and `--head-deg` are set per case).
     pub fn overrides(&self) -> GaitOverrides {
@@ -152,19 +202,21 @@ pub struct Lists {
 
 /// Builds the base case and the value lists from the flags.
 pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
-    let (robot, model) = a.setup.load()?;
-    model.build(&robot)?;
-    let duration_s = positive("--duration", a.duration_s)?;
-    let dt_s = positive("--dt", a.dt_s)?;
-    if dt_s > duration_s {
-        bail!(
-            "--dt {}: longer than --duration {}",
-            num(dt_s),
-            num(duration_s)
-        );
-    }
-    // The gait in layers (one reader, `GaitOverrides`): the built-in defaults, the
-    // model's calibrated `[gait_defaults]`, a gait file, then the flags.
+    // Files read and every value checked by the library's spec, its errors in the
+    // flags' words.
+    let spec = a.spec();
+    let loaded = spec.load().map_err(spec_error)?;
+    let LoadedSpec {
+        robot,
+        model,
+        gait,
+        integrator,
+        files: inputs,
+        ..
+    } = loaded;
+    let (duration_s, dt_s) = (spec.duration_s, spec.dt_s);
+    let GaitSpec { params, joints } = gait;
+    // The layers again, for where a setting came from (the spec has checked them).
     let model_layer = match &model.gait_defaults {
         Some(g) => GaitOverrides::from_table(g, model.path())?,
         None => GaitOverrides::default(),
@@ -173,12 +225,6 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         Some(p) => GaitOverrides::load(p)?,
         None => GaitOverrides::default(),
     };
-    let flag_layer = a.overrides();
-    let mut gait = model_layer.apply(GaitSpec::default(), Some(model.path()))?;
-    if let Some(p) = &a.gait {
-        gait = file_layer.apply(gait, Some(p))?;
-    }
-    let GaitSpec { params, joints } = flag_layer.apply(gait, None).map_err(flag_error)?;
     let model_path = model.path().to_path_buf();
     // Where a setting came from, for a message about it: its flag, else the file that set
     // it; `None` for a built-in default.
@@ -230,35 +276,12 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
             num(duration_s)
         );
     }
-    positive("--rtol", a.rtol)?;
-    positive("--atol", a.atol)?;
-    let integrator = match a.integrator {
-        IntegratorArg::Dopri5 => IntegratorKind::Dopri5 {
-            rtol: a.rtol,
-            atol: a.atol,
-        },
-        other => other.kind(),
-    };
     let integrator_name = integrator.name();
-    let tank = match a.tank {
-        None => None,
-        Some(_) if integrator != IntegratorKind::Rapier => {
-            bail!(
-                "--tank: tank walls need --integrator rapier (the native integrators have no contacts)"
-            )
-        }
-        Some(TankArg::Paper) => Some(Tank::paper()),
-        Some(TankArg::Size(size_m)) => Some(Tank {
-            size_m,
-            ..Tank::paper()
-        }),
-    };
-    let twist = a.initial_twist.map_or([0.0; 6], |t| t.0);
-    let mut inputs: Vec<PathBuf> = Vec::new();
-    inputs.extend(a.setup.robot.iter().cloned());
-    inputs.extend(robot.files().iter().cloned());
-    inputs.extend(a.gait.iter().cloned());
-    inputs.extend(a.setup.model.file().cloned());
+    let tank = spec.tank_size_m.map(|size_m| Tank {
+        size_m,
+        ..Tank::paper()
+    });
+    let twist = spec.initial_twist;
     let base = Case {
         robot,
         model,
@@ -283,7 +306,6 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
         None => source("pectoral_frequency_hz", None)
             .unwrap_or_else(|| "pectoral_frequency_hz".to_string()),
     };
-    check_size(duration_s, dt_s)?;
     for &f in &freq_hz {
         for &h in &head_deg {
             base.with(f, h).check(&freq_source)?;

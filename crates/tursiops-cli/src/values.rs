@@ -2,7 +2,6 @@
 //! twist, a tank, a force model, a pattern. Each parser refuses a malformed value with
 //! one line that clap prefixes with the flag and the value.
 
-use std::fmt;
 use std::path::PathBuf;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
@@ -142,36 +141,8 @@ pub fn tank(s: &str) -> Result<TankArg, String> {
     Ok(TankArg::Size(v))
 }
 
-/// A force model named on the command line.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ModelArg {
-    /// `paper`: the embedded, calibrated default.
-    Paper,
-    /// `none`: no fluid forces.
-    None,
-    /// A model file.
-    File(PathBuf),
-}
-
-impl ModelArg {
-    /// The model file, if the model is one.
-    pub fn file(&self) -> Option<&PathBuf> {
-        match self {
-            ModelArg::File(p) => Some(p),
-            _ => None,
-        }
-    }
-}
-
-impl fmt::Display for ModelArg {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ModelArg::Paper => f.write_str("paper"),
-            ModelArg::None => f.write_str("none"),
-            ModelArg::File(p) => write!(f, "{}", p.display()),
-        }
-    }
-}
+/// `--model`: the library's [`ModelSource`](tursiops::spec::ModelSource).
+pub type ModelArg = tursiops::spec::ModelSource;
 
 /// `paper` (or `default`), `none`, or the path of an existing model file.
 pub fn model(s: &str) -> Result<ModelArg, String> {

@@ -1,0 +1,376 @@
+//! A simulation described as data: [`SimulationSpec`] names the robot, the force model and
+//! the gait in layers, and the integrator, duration, step, initial state and control
+//! rate. The command line, calibration and the Python package build their simulations
+//! from it, so that a setting means the same wherever it is given.
+//!
+//! The gait is layered: the built-in defaults ([`GaitParams::default`]), then the
+//! model's `[gait_defaults]`, then the gait file, then [`SimulationSpec::gait`], each
+//! layer a [`GaitOverrides`] (the one reader of the gait keys).
+//!
+//! ```
+//! use tursiops::spec::SimulationSpec;
+//! use tursiops::Pattern;
+//! let mut spec = SimulationSpec::default();
+//! spec.gait.pattern = Some(Pattern::HeadOffset);
+//! spec.gait.head_offset_deg = Some(20.0);
+//! spec.duration_s = 30.0;
+//! let loaded = spec.load()?;
+//! assert_eq!(loaded.gait.params.pattern, Pattern::HeadOffset);
+//! let result = loaded.simulation()?.run()?;
+//! assert!(result.metrics.yaw_rate_rad_s > 0.0); // head to the left: turning left
+//!
+//! // The same spec as TOML (or JSON): every field optional.
+//! let spec: SimulationSpec = toml::from_str("duration_s = -1.0")?;
+//! assert!(spec.validate().is_err());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use tursiops_dynamics::{DynamicsOptions, IntegratorKind};
+use tursiops_gait::{GaitOverrides, GaitParams, GaitSpec, PatternGait};
+use tursiops_hydro::ModelSpec;
+use tursiops_robot::{Robot, shown_number};
+
+use crate::{Error, Simulation};
+
+/// Where the force model comes from.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum ModelSource {
+    /// The embedded, calibrated default (`models/paper-quasi-steady.toml`); written `"paper"`.
+    #[default]
+    Paper,
+    /// No fluid forces at all; written `"none"`.
+    None,
+    /// A model file; written as its path.
+    File(PathBuf),
+}
+
+impl ModelSource {
+    /// `"paper"`, `"none"`, or anything else as a file's path (as `--model` takes it).
+    #[must_use]
+    pub fn from_name(s: &str) -> ModelSource {
+        match s {
+            "paper" => ModelSource::Paper,
+            "none" => ModelSource::None,
+            path => ModelSource::File(PathBuf::from(path)),
+        }
+    }
+
+    /// The model file it names, if it names one.
+    #[must_use]
+    pub fn file(&self) -> Option<&Path> {
+        match self {
+            ModelSource::File(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// Reads the model.
+    ///
+    /// # Errors
+    /// [`Error::Hydro`] for a file that cannot be read or is not a valid model.
+    pub fn load(&self) -> Result<ModelSpec, Error> {
+        Ok(match self {
+            ModelSource::Paper => ModelSpec::paper()?,
+            ModelSource::None => ModelSpec::none(),
+            ModelSource::File(p) => ModelSpec::load(p)?,
+        })
+    }
+}
+
+impl std::fmt::Display for ModelSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelSource::Paper => f.write_str("paper"),
+            ModelSource::None => f.write_str("none"),
+            ModelSource::File(p) => write!(f, "{}", p.display()),
+        }
+    }
+}
+
+impl Serialize for ModelSource {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ModelSource::Paper => s.serialize_str("paper"),
+            ModelSource::None => s.serialize_str("none"),
+            ModelSource::File(p) => p.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ModelSource {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<ModelSource, D::Error> {
+        Ok(ModelSource::from_name(&String::deserialize(d)?))
+    }
+}
+
+/// Integrators by name (`"rk4"`, `"euler"`, `"dopri5"`, `"rapier"`), as
+/// [`IntegratorKind::name`] spells them; Dormand-Prince's tolerances are the spec's own.
+mod integrator_name {
+    use serde::{Deserialize, Deserializer, Serializer};
+    use tursiops_dynamics::IntegratorKind;
+
+    pub fn serialize<S: Serializer>(k: &IntegratorKind, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(k.name())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<IntegratorKind, D::Error> {
+        let name = String::deserialize(d)?;
+        IntegratorKind::from_name(&name).ok_or_else(|| {
+            let names: Vec<&str> = IntegratorKind::ALL.iter().map(|k| k.name()).collect();
+            serde::de::Error::custom(format!(
+                "integrator {name:?}: expected one of {}",
+                names.join(", ")
+            ))
+        })
+    }
+}
+
+/// A simulation as data (serde: TOML or JSON, every field optional). Build it with
+/// [`load`](SimulationSpec::load) and [`LoadedSpec::simulation`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// The robot: a `*.hydro.toml` (naming its URDF) or a `*.urdf` with a sibling
+    /// `*.hydro.toml`; `None` for the embedded dolphin.
+    pub robot: Option<PathBuf>,
+    /// The force model (default: the embedded `paper` model).
+    pub model: ModelSource,
+    /// A gait file, layered over the model's `[gait_defaults]`.
+    pub gait_file: Option<PathBuf>,
+    /// Gait settings over the files' (the last layer).
+    pub gait: GaitOverrides,
+    /// The integrator (default RK4).
+    #[serde(with = "integrator_name")]
+    pub integrator: IntegratorKind,
+    /// Relative tolerance of Dormand-Prince (default 1e-8).
+    pub rtol: f64,
+    /// Absolute tolerance of Dormand-Prince (default 1e-10).
+    pub atol: f64,
+    /// Simulated duration, s (default 300).
+    pub duration_s: f64,
+    /// Fixed time step, s (default 0.001).
+    pub dt_s: f64,
+    /// Full 6-DOF motion instead of the paper's planar surge-sway-yaw model (eq. 50).
+    pub six_dof: bool,
+    /// The Munk moment in the rotational equations (default on; off is the paper's
+    /// truncated eq. 48).
+    pub munk_moment: bool,
+    /// Initial body-frame twist `[u, v, w, p, q, r]`, m/s and rad/s (default at rest).
+    pub initial_twist: [f64; 6],
+    /// Tank walls (the rapier integrator only): inner length, width and depth, m, centred
+    /// on the start point; the paper's tank is `[6.0, 4.0, 1.5]`.
+    pub tank_size_m: Option<[f64; 3]>,
+    /// Controller calls per second (default 50).
+    pub control_rate_hz: f64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        SimulationSpec {
+            robot: None,
+            model: ModelSource::Paper,
+            gait_file: None,
+            gait: GaitOverrides::default(),
+            integrator: IntegratorKind::Rk4,
+            rtol: 1e-8,
+            atol: 1e-10,
+            duration_s: 300.0,
+            dt_s: 0.001,
+            six_dof: false,
+            munk_moment: true,
+            initial_twist: [0.0; 6],
+            tank_size_m: None,
+            control_rate_hz: crate::DEFAULT_CONTROL_RATE_HZ,
+        }
+    }
+}
+
+/// A [`SimulationSpec`] with its files read and every value checked.
+#[derive(Clone, Debug)]
+pub struct LoadedSpec {
+    /// The spec it came from.
+    pub spec: SimulationSpec,
+    /// The robot.
+    pub robot: Robot,
+    /// The force model.
+    pub model: ModelSpec,
+    /// The gait, every layer applied.
+    pub gait: GaitSpec,
+    /// The integrator, Dormand-Prince with the spec's tolerances.
+    pub integrator: IntegratorKind,
+    /// The files read (robot, model, gait), which a program should never write over.
+    pub files: Vec<PathBuf>,
+}
+
+/// An invalid value of a spec field.
+fn invalid(key: &str, v: f64, reason: &str) -> Error {
+    Error::InvalidValue {
+        key: key.into(),
+        value: shown_number(v),
+        reason: reason.into(),
+    }
+}
+
+/// A positive, finite value of field `key`.
+fn positive(key: &str, v: f64) -> Result<f64, Error> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(invalid(key, v, "must be a finite positive number"))
+    }
+}
+
+/// The gait of `model` over the built-in defaults: its `[gait_defaults]` read by
+/// [`GaitOverrides`], the one reader of the gait keys.
+///
+/// # Errors
+/// [`Error::Gait`] for a `[gait_defaults]` key that is unknown or out of its range.
+pub fn model_gait(model: &ModelSpec) -> Result<GaitSpec, Error> {
+    let layer = match &model.gait_defaults {
+        Some(g) => GaitOverrides::from_table(g, model.path())?,
+        None => GaitOverrides::default(),
+    };
+    Ok(layer.apply(GaitSpec::default(), Some(model.path()))?)
+}
+
+impl SimulationSpec {
+    /// Reads the files and checks every value, as [`load`](SimulationSpec::load) does.
+    ///
+    /// # Errors
+    /// As [`load`](SimulationSpec::load).
+    pub fn validate(&self) -> Result<(), Error> {
+        self.load().map(|_| ())
+    }
+
+    /// The gait layers over the model's: the gait file's, if any, then
+    /// [`gait`](SimulationSpec::gait). Errors from the last layer are
+    /// [`GaitError::InvalidValue`](tursiops_gait::GaitError::InvalidValue) keyed by the
+    /// gait-file key.
+    fn layered_gait(&self, model: &ModelSpec) -> Result<GaitSpec, Error> {
+        let mut gait = model_gait(model)?;
+        if let Some(p) = &self.gait_file {
+            gait = GaitOverrides::load(p)?.apply(gait, Some(p))?;
+        }
+        Ok(self.gait.apply(gait, None)?)
+    }
+
+    /// Reads the robot, model and gait files, layers the gait, and checks every value:
+    /// a positive duration and step (the step at most the duration, the run within
+    /// [`MAX_STEPS`](crate::MAX_STEPS)), the model buildable on the robot, the gait within
+    /// the robot's joint limits, and everything [`Simulation::check`] checks. Errors name
+    /// the spec's field (`duration_s`, `dt_s`, ...) or the file and key.
+    ///
+    /// # Errors
+    /// The first problem found.
+    pub fn load(&self) -> Result<LoadedSpec, Error> {
+        let duration_s = positive("duration_s", self.duration_s)?;
+        let dt_s = positive("dt_s", self.dt_s)?;
+        if dt_s > duration_s {
+            return Err(invalid(
+                "dt_s",
+                dt_s,
+                &format!("longer than duration_s {}", shown_number(duration_s)),
+            ));
+        }
+        positive("rtol", self.rtol)?;
+        positive("atol", self.atol)?;
+        let robot = match &self.robot {
+            Some(p) => Robot::load(p)?,
+            None => Robot::dolphin()?,
+        };
+        let model = self.model.load()?;
+        model.build(&robot)?;
+        let gait = self.layered_gait(&model)?;
+        let integrator = match self.integrator {
+            IntegratorKind::Dopri5 { .. } => IntegratorKind::Dopri5 {
+                rtol: self.rtol,
+                atol: self.atol,
+            },
+            other => other,
+        };
+        let mut files: Vec<PathBuf> = Vec::new();
+        files.extend(self.robot.iter().cloned());
+        files.extend(robot.files().iter().cloned());
+        files.extend(self.gait_file.iter().cloned());
+        files.extend(self.model.file().map(Path::to_path_buf));
+        let loaded = LoadedSpec {
+            spec: self.clone(),
+            robot,
+            model,
+            gait,
+            integrator,
+            files,
+        };
+        loaded.check()?;
+        Ok(loaded)
+    }
+}
+
+impl LoadedSpec {
+    /// The checks of a built simulation: the library's own ([`Simulation::check`]) and
+    /// the gait against the robot's joints.
+    fn check(&self) -> Result<(), Error> {
+        self.simulation_with(self.gait.params)?.check()?;
+        PatternGait::with_joints(&self.robot, self.gait.params, &self.gait.joints)?;
+        Ok(())
+    }
+
+    /// The simulation this spec describes.
+    ///
+    /// # Errors
+    /// [`Error::Hydro`] when the model does not build on the robot (checked by
+    /// [`SimulationSpec::load`]), [`Error::InvalidValue`] for tank walls in a build
+    /// without the `rapier` feature.
+    pub fn simulation(&self) -> Result<Simulation, Error> {
+        self.simulation_with(self.gait.params)
+    }
+
+    /// The simulation with `params` in place of the spec's gait parameters (a sweep's
+    /// case); the joint names stay the spec's.
+    ///
+    /// # Errors
+    /// As [`simulation`](LoadedSpec::simulation).
+    pub fn simulation_with(&self, params: GaitParams) -> Result<Simulation, Error> {
+        let s = &self.spec;
+        let sim = Simulation::new(self.robot.clone(), Box::new(self.model.build(&self.robot)?))
+            .gait(params)
+            .joint_names(self.gait.joints.clone())
+            .integrator(self.integrator)
+            .dynamics(DynamicsOptions {
+                munk_moment: s.munk_moment,
+                planar: !s.six_dof,
+            })
+            .initial_twist(s.initial_twist)
+            .duration_s(s.duration_s)
+            .dt_s(s.dt_s)
+            .control_rate_hz(s.control_rate_hz);
+        self.with_tank(sim)
+    }
+
+    #[cfg(feature = "rapier")]
+    fn with_tank(&self, sim: Simulation) -> Result<Simulation, Error> {
+        Ok(
+            sim.tank(self.spec.tank_size_m.map(|size_m| tursiops_rapier::Tank {
+                size_m,
+                ..tursiops_rapier::Tank::paper()
+            })),
+        )
+    }
+
+    #[cfg(not(feature = "rapier"))]
+    fn with_tank(&self, sim: Simulation) -> Result<Simulation, Error> {
+        match self.spec.tank_size_m {
+            None => Ok(sim),
+            Some(_) => Err(Error::InvalidValue {
+                key: "tank_size_m".into(),
+                value: "walls".into(),
+                reason:
+                    "this build of tursiops has no rapier backend (enable the `rapier` feature)"
+                        .into(),
+            }),
+        }
+    }
+}
