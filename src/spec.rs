@@ -257,15 +257,8 @@ impl SimulationSpec {
         Ok(self.gait.apply(gait, None)?)
     }
 
-    /// Reads the robot, model and gait files, layers the gait, and checks every value:
-    /// a positive duration and step (the step at most the duration, the run within
-    /// [`MAX_STEPS`](crate::MAX_STEPS)), the model buildable on the robot, the gait within
-    /// the robot's joint limits, and everything [`Simulation::check`] checks. Errors name
-    /// the spec's field (`duration_s`, `dt_s`, ...) or the file and key.
-    ///
-    /// # Errors
-    /// The first problem found.
-    pub fn load(&self) -> Result<LoadedSpec, Error> {
+    /// A positive duration and step, the step at most the duration, positive tolerances.
+    fn check_numbers(&self) -> Result<(), Error> {
         let duration_s = positive("duration_s", self.duration_s)?;
         let dt_s = positive("dt_s", self.dt_s)?;
         if dt_s > duration_s {
@@ -277,11 +270,43 @@ impl SimulationSpec {
         }
         positive("rtol", self.rtol)?;
         positive("atol", self.atol)?;
+        Ok(())
+    }
+
+    /// Reads the robot, model and gait files, layers the gait, and checks every value:
+    /// a positive duration and step (the step at most the duration, the run within
+    /// [`MAX_STEPS`](crate::MAX_STEPS)), the model buildable on the robot, the gait within
+    /// the robot's joint limits, and everything [`Simulation::check`] checks. Errors name
+    /// the spec's field (`duration_s`, `dt_s`, ...) or the file and key.
+    ///
+    /// # Errors
+    /// The first problem found.
+    pub fn load(&self) -> Result<LoadedSpec, Error> {
+        // The spec's own numbers before any file is read.
+        self.check_numbers()?;
         let robot = match &self.robot {
             Some(p) => Robot::load(p)?,
             None => Robot::dolphin()?,
         };
         let model = self.model.load()?;
+        let mut files: Vec<PathBuf> = Vec::new();
+        files.extend(self.robot.iter().cloned());
+        files.extend(robot.files().iter().cloned());
+        files.extend(self.gait_file.iter().cloned());
+        files.extend(self.model.file().map(Path::to_path_buf));
+        let mut loaded = self.load_with(robot, model)?;
+        loaded.files = files;
+        Ok(loaded)
+    }
+
+    /// As [`load`](SimulationSpec::load), with a robot and model already in hand (built
+    /// in code, or a model being calibrated) instead of the spec's `robot` and `model`;
+    /// the gait file, if any, is still read.
+    ///
+    /// # Errors
+    /// As [`load`](SimulationSpec::load).
+    pub fn load_with(&self, robot: Robot, model: ModelSpec) -> Result<LoadedSpec, Error> {
+        self.check_numbers()?;
         model.build(&robot)?;
         let gait = self.layered_gait(&model)?;
         let integrator = match self.integrator {
@@ -291,18 +316,13 @@ impl SimulationSpec {
             },
             other => other,
         };
-        let mut files: Vec<PathBuf> = Vec::new();
-        files.extend(self.robot.iter().cloned());
-        files.extend(robot.files().iter().cloned());
-        files.extend(self.gait_file.iter().cloned());
-        files.extend(self.model.file().map(Path::to_path_buf));
         let loaded = LoadedSpec {
             spec: self.clone(),
             robot,
             model,
             gait,
             integrator,
-            files,
+            files: self.gait_file.iter().cloned().collect(),
         };
         loaded.check()?;
         Ok(loaded)

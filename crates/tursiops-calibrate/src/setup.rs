@@ -2,10 +2,11 @@
 
 use std::path::PathBuf;
 
-use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
-use tursiops::gait::{GaitParams, GaitSpec, Pattern};
+use tursiops::dynamics::IntegratorKind;
+use tursiops::gait::{GaitParams, Pattern};
 use tursiops::hydro::{ModelSpec, QuasiSteady};
 use tursiops::metrics::TurningMetrics;
+use tursiops::spec::SimulationSpec;
 use tursiops::{Error, Robot, Simulation};
 
 use crate::parameter::{Component, Location, Parameter};
@@ -177,10 +178,7 @@ impl Setup {
 
     /// The gait of a case: the model's gait defaults, then the case's settings.
     pub fn gait(&self, pattern: Pattern, freq_hz: f64, head_deg: f64) -> Result<GaitParams, Error> {
-        let mut params = match self.model.get("gait_defaults").and_then(|g| g.as_table()) {
-            Some(g) => GaitSpec::from_table(g, &self.model_path, GaitParams::default())?.params,
-            None => GaitParams::default(),
-        };
+        let mut params = tursiops::spec::model_gait(&self.spec()?)?.params;
         params.pattern = pattern;
         params.pectoral_frequency_hz = freq_hz;
         params.head_offset_rad = if pattern.uses_head() {
@@ -211,20 +209,19 @@ impl Setup {
         Ok(sim.run()?.metrics)
     }
 
-    /// The setup's simulation of `gait`: planar, Munk moment on, Dormand-Prince.
+    /// The setup's simulation of `gait`: planar, Munk moment on, Dormand-Prince at the
+    /// setup's tolerance, over the setup's duration (a [`SimulationSpec`] over the robot
+    /// and the model being calibrated).
     fn simulation(&self, gait: GaitParams) -> Result<Simulation, Error> {
-        let model = self.spec()?.build(&self.robot)?;
-        Ok(Simulation::new(self.robot.clone(), Box::new(model))
-            .gait(gait)
-            .dynamics(DynamicsOptions {
-                munk_moment: true,
-                planar: true,
-            })
-            .integrator(IntegratorKind::Dopri5 {
-                rtol: self.rtol,
-                atol: 1e-10,
-            })
-            .duration_s(self.duration_s))
+        let spec = SimulationSpec {
+            integrator: IntegratorKind::DOPRI5,
+            rtol: self.rtol,
+            atol: 1e-10,
+            duration_s: self.duration_s,
+            ..SimulationSpec::default()
+        };
+        spec.load_with(self.robot.clone(), self.spec()?)?
+            .simulation_with(gait)
     }
 
     /// Directional stability of straight swimming: the straight gait, started at its
