@@ -100,6 +100,7 @@ pub mod control;
 mod error;
 mod simulation;
 pub mod spec;
+pub mod sweep;
 pub mod work_precision;
 
 pub use error::Error;

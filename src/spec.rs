@@ -33,7 +33,11 @@ use tursiops_gait::{GaitOverrides, GaitParams, GaitSpec, PatternGait};
 use tursiops_hydro::ModelSpec;
 use tursiops_robot::{Robot, shown_number};
 
-use crate::{Error, Simulation};
+use tursiops_gait::Pattern;
+use tursiops_metrics::heading_response;
+
+use crate::control::{HeadingController, HeadingGains};
+use crate::{Error, Simulation, SimulationResult};
 
 /// Where the force model comes from.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -165,6 +169,11 @@ pub struct SimulationSpec {
     pub tank_size_m: Option<[f64; 3]>,
     /// Controller calls per second (default 50).
     pub control_rate_hz: f64,
+    /// Turn to this world heading and hold it, degrees counter-clockwise from the start
+    /// heading's x axis, under the [`HeadingController`] (which moves the head and the
+    /// pectoral fins, with the gait's fin stroke, over the gait's caudal beat); `None`
+    /// (the default) runs the gait open loop.
+    pub heading_deg: Option<f64>,
 }
 
 impl Default for SimulationSpec {
@@ -184,6 +193,7 @@ impl Default for SimulationSpec {
             initial_twist: [0.0; 6],
             tank_size_m: None,
             control_rate_hz: crate::DEFAULT_CONTROL_RATE_HZ,
+            heading_deg: None,
         }
     }
 }
@@ -335,7 +345,170 @@ impl LoadedSpec {
     fn check(&self) -> Result<(), Error> {
         self.simulation_with(self.gait.params)?.check()?;
         PatternGait::with_joints(&self.robot, self.gait.params, &self.gait.joints)?;
+        if let Some(deg) = self.spec.heading_deg {
+            self.check_heading(deg)?;
+        }
         Ok(())
+    }
+
+    /// A heading within half a turn, no pattern or head offset for the controller to
+    /// ignore, at least ten controller calls, and a robot the controller can drive.
+    fn check_heading(&self, deg: f64) -> Result<(), Error> {
+        if !deg.is_finite() {
+            return Err(invalid("heading_deg", deg, "must be finite"));
+        }
+        if deg.abs() > 180.0 {
+            let same = (deg + 180.0).rem_euclid(360.0) - 180.0;
+            return Err(invalid(
+                "heading_deg",
+                deg,
+                &format!(
+                    "outside -180..180 (the same heading is {})",
+                    shown_number(same)
+                ),
+            ));
+        }
+        let p = &self.gait.params;
+        if p.pattern != Pattern::Straight || p.head_offset_rad != 0.0 {
+            return Err(invalid(
+                "heading_deg",
+                deg,
+                &format!(
+                    "the controller steers with the head and the pectoral fins itself, so pattern {} with a head offset of {} deg would be ignored; leave out the pattern and head offset",
+                    p.pattern,
+                    shown_number(rounded_deg(p.head_offset_rad))
+                ),
+            ));
+        }
+        let rate = self.spec.control_rate_hz;
+        let duration = self.spec.duration_s;
+        if rate * duration < 10.0 {
+            return Err(invalid(
+                "control_rate_hz",
+                rate,
+                &format!(
+                    "fewer than ten controller calls in the {} s run; at least {} Hz",
+                    shown_number(duration),
+                    // Rounded up to three decimals, so that the rate shown is enough.
+                    shown_number((10_000.0 / duration).ceil() / 1000.0)
+                ),
+            ));
+        }
+        self.heading_controller(0.0)?;
+        Ok(())
+    }
+
+    /// The heading controller to `target_rad` on this robot, with the spec's joint names
+    /// and fin stroke.
+    ///
+    /// # Errors
+    /// [`Error::Gait`] when the robot lacks the joints the controller drives.
+    pub fn heading_controller(&self, target_rad: f64) -> Result<HeadingController, Error> {
+        Ok(HeadingController::with_joints(
+            &self.robot,
+            target_rad,
+            HeadingGains::default(),
+            &self.gait.joints,
+            self.gait.params,
+        )?)
+    }
+
+    /// The open-loop record of a run of `params` (the spec's gait, or a sweep's case of
+    /// it) that ended in `result`.
+    #[must_use]
+    pub fn summary(&self, params: &GaitParams, result: &SimulationResult) -> RunSummary {
+        let m = &result.metrics;
+        let finite = |v: f64| v.is_finite().then_some(v);
+        RunSummary {
+            pattern: params.pattern.label().to_string(),
+            direction: params.direction.label().to_string(),
+            model: self.model.name.clone(),
+            integrator: self.integrator.name().to_string(),
+            pectoral_frequency_hz: params.pectoral_frequency_hz,
+            head_offset_deg: head_deg(params),
+            yaw_rate_rad_s: m.yaw_rate_rad_s,
+            radius_m: finite(m.radius_m),
+            radius_bl: finite(m.radius_bl),
+            speed_m_s: m.speed_m_s,
+            surge_m_s: m.surge_m_s,
+            settled: m.settled,
+            transient_s: m.transient_s,
+            cycles: m.cycles,
+            period_s: result.period_s,
+            duration_s: self.spec.duration_s,
+            dt_s: self.spec.dt_s,
+            kinetic_energy_start_j: result.kinetic_energy_start_j,
+            kinetic_energy_end_j: result.kinetic_energy_end_j,
+        }
+    }
+
+    /// The closed-loop record of a run to `heading_deg` that ended in `result`.
+    #[must_use]
+    pub fn heading_summary(&self, heading_deg: f64, result: &SimulationResult) -> HeadingSummary {
+        let t = &result.trajectory;
+        let target = heading_deg.to_radians();
+        let h = heading_response(&t.t_s, &t.yaw_rad, target, HEADING_BAND_DEG.to_radians());
+        let m = &result.metrics;
+        HeadingSummary {
+            model: self.model.name.clone(),
+            integrator: self.integrator.name().to_string(),
+            pectoral_frequency_hz: self.gait.params.pectoral_frequency_hz,
+            speed_m_s: m.speed_m_s,
+            surge_m_s: m.surge_m_s,
+            duration_s: self.spec.duration_s,
+            dt_s: self.spec.dt_s,
+            kinetic_energy_start_j: result.kinetic_energy_start_j,
+            kinetic_energy_end_j: result.kinetic_energy_end_j,
+            heading_target_deg: heading_deg,
+            heading_error_deg: h.final_error_rad.to_degrees(),
+            settling_time_s: h.settling_time_s,
+            overshoot_deg: h.overshoot_rad.to_degrees(),
+            clipped_commands: result.clipped.total(),
+            control_rate_hz: self.spec.control_rate_hz,
+        }
+    }
+
+    /// The record of a run of `params` that failed with `message`: its settings and the
+    /// message.
+    #[must_use]
+    pub fn failure(&self, params: &GaitParams, message: &str) -> FailedRun {
+        FailedRun {
+            pattern: params.pattern.label().to_string(),
+            direction: params.direction.label().to_string(),
+            model: self.model.name.clone(),
+            integrator: self.integrator.name().to_string(),
+            pectoral_frequency_hz: params.pectoral_frequency_hz,
+            head_offset_deg: head_deg(params),
+            duration_s: self.spec.duration_s,
+            dt_s: self.spec.dt_s,
+            error: message.to_string(),
+        }
+    }
+
+    /// Runs the spec, recording `record`: the gait open loop, or under the heading
+    /// controller when the spec has a heading.
+    ///
+    /// # Errors
+    /// As [`Simulation::run`].
+    pub fn run(&self, record: crate::Record) -> Result<Outcome, Error> {
+        let sim = self.simulation()?.record(record);
+        match self.spec.heading_deg {
+            None => {
+                let result = sim.run()?;
+                Ok(Outcome {
+                    summary: Summary::Open(self.summary(&self.gait.params, &result)),
+                    result,
+                })
+            }
+            Some(deg) => {
+                let mut controller = self.heading_controller(deg.to_radians())?;
+                let result = sim.run_controlled(&mut controller)?;
+                Ok(Outcome {
+                    summary: Summary::Heading(self.heading_summary(deg, &result)),
+                    result,
+                })
+            }
+        }
     }
 
     /// The simulation this spec describes.
@@ -393,4 +566,148 @@ impl LoadedSpec {
             }),
         }
     }
+}
+
+/// The band a heading must enter for good to count as settled, degrees.
+pub const HEADING_BAND_DEG: f64 = 3.0;
+
+/// An angle in degrees as a user wrote it: `rad` converted and rounded to 1e-9 deg, so
+/// that 30 deg reads `30`, not the `29.999999999999996` of the round trip through radians.
+#[must_use]
+pub fn rounded_deg(rad: f64) -> f64 {
+    let deg = rad.to_degrees();
+    let rounded = (deg * 1e9).round() / 1e9;
+    if rounded.is_finite() { rounded } else { deg }
+}
+
+/// The head offset a run of `params` holds, deg: 0 for a pattern that holds the head
+/// straight, whatever the parameter says.
+fn head_deg(params: &GaitParams) -> f64 {
+    if params.pattern.uses_head() {
+        rounded_deg(params.head_offset_rad)
+    } else {
+        0.0
+    }
+}
+
+/// What an open-loop run reports (the record `tursiops simulate --json` prints): the
+/// case and its turning metrics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// `"straight"`, `"I"` ... `"IV"`.
+    pub pattern: String,
+    /// `"left"` or `"right"`.
+    pub direction: String,
+    /// The model's name.
+    pub model: String,
+    /// The integrator's name.
+    pub integrator: String,
+    /// Pectoral fin frequency, Hz.
+    pub pectoral_frequency_hz: f64,
+    /// Head offset, deg (0 for a pattern that holds the head straight).
+    pub head_offset_deg: f64,
+    /// Mean yaw rate over the steady cycles, rad/s.
+    pub yaw_rate_rad_s: f64,
+    /// Turning radius, m; `None` (JSON null) for a straight path.
+    pub radius_m: Option<f64>,
+    /// Turning radius in body lengths; `None` for a straight path.
+    pub radius_bl: Option<f64>,
+    /// Mean speed along the path, m/s.
+    pub speed_m_s: f64,
+    /// Signed mean surge: negative when the robot swims tail first, m/s.
+    pub surge_m_s: f64,
+    /// Whether the yaw rate and speed settled (else the metrics are the run's last half).
+    pub settled: bool,
+    /// When the steady cycles begin, s.
+    pub transient_s: f64,
+    /// Cycles averaged.
+    pub cycles: usize,
+    /// The gait's cycle, s.
+    pub period_s: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Kinetic energy at the start, J.
+    pub kinetic_energy_start_j: f64,
+    /// Kinetic energy at the end, J.
+    pub kinetic_energy_end_j: f64,
+}
+
+/// What a run under the heading controller reports: the closed-loop results only.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeadingSummary {
+    /// The model's name.
+    pub model: String,
+    /// The integrator's name.
+    pub integrator: String,
+    /// The frequency of the fins' stroke while the controller flaps them, Hz.
+    pub pectoral_frequency_hz: f64,
+    /// Mean speed over the run's settled part, m/s.
+    pub speed_m_s: f64,
+    /// Signed mean surge over the same part, m/s.
+    pub surge_m_s: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Kinetic energy at the start, J.
+    pub kinetic_energy_start_j: f64,
+    /// Kinetic energy at the end, J.
+    pub kinetic_energy_end_j: f64,
+    /// The target heading, deg.
+    pub heading_target_deg: f64,
+    /// Target minus final heading, the short way, deg.
+    pub heading_error_deg: f64,
+    /// When the heading entered the [`HEADING_BAND_DEG`] band for good; `None` if it
+    /// never did.
+    pub settling_time_s: Option<f64>,
+    /// The largest excursion past the target, deg.
+    pub overshoot_deg: f64,
+    /// Commands clipped to the joints' limits.
+    pub clipped_commands: u64,
+    /// Controller calls per second.
+    pub control_rate_hz: f64,
+}
+
+/// The record of a run that failed: its settings and the message.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FailedRun {
+    /// `"straight"`, `"I"` ... `"IV"`.
+    pub pattern: String,
+    /// `"left"` or `"right"`.
+    pub direction: String,
+    /// The model's name.
+    pub model: String,
+    /// The integrator's name.
+    pub integrator: String,
+    /// Pectoral fin frequency, Hz.
+    pub pectoral_frequency_hz: f64,
+    /// Head offset, deg.
+    pub head_offset_deg: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Why it failed, one line.
+    pub error: String,
+}
+
+/// A run's record: open loop or closed loop (serialised as the one it is).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Summary {
+    /// The gait open loop.
+    Open(RunSummary),
+    /// Under the heading controller.
+    Heading(HeadingSummary),
+}
+
+/// A finished run of a spec: its record and the run itself.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The record.
+    pub summary: Summary,
+    /// The trajectory, metrics and cost.
+    pub result: SimulationResult,
 }

@@ -3,18 +3,15 @@
 use std::path::PathBuf;
 
 use anyhow::bail;
-use tursiops::dynamics::{DynamicsOptions, IntegratorKind};
-use tursiops::gait::{
-    Direction, GaitError, GaitOverrides, GaitParams, GaitSpec, JointNames, PatternGait,
-};
-use tursiops::hydro::{ForceModel, ModelSpec};
+use tursiops::gait::{Direction, GaitError, GaitOverrides, PatternGait};
+use tursiops::hydro::ModelSpec;
 use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
 use tursiops::spec::{LoadedSpec, SimulationSpec};
 use tursiops::{Simulation, SimulationResult};
 
 use crate::args::{DirectionArg, GaitArgs, SetupArgs};
-use crate::output::{RunRecord, angle_deg, finite, num};
+use crate::output::{RunRecord, angle_deg, num};
 use crate::values::{ModelArg, TankArg};
 
 pub fn load_robot(path: Option<&PathBuf>) -> anyhow::Result<Robot> {
@@ -100,7 +97,8 @@ fn flag_error(e: GaitError) -> anyhow::Error {
 }
 
 /// The spec fields the flags set that are not gait keys, and their flags.
-const SPEC_FLAGS: [(&str, &str); 8] = [
+const SPEC_FLAGS: [(&str, &str); 9] = [
+    ("heading_deg", "--heading-deg"),
     ("duration_s", "--duration"),
     ("dt_s", "--dt"),
     ("rtol", "--rtol"),
@@ -176,22 +174,24 @@ impl GaitArgs {
     }
 }
 
-/// Everything a simulating subcommand needs, validated.
+/// Everything a simulating subcommand needs, validated: the library's loaded spec, its
+/// gait parameters this case's (a sweep's cases differ in them).
 #[derive(Clone)]
 pub struct Case {
-    pub robot: Robot,
-    pub model: ModelSpec,
-    pub params: GaitParams,
-    pub joints: JointNames,
-    pub integrator: IntegratorKind,
-    pub integrator_name: &'static str,
-    pub dynamics: DynamicsOptions,
-    pub twist: [f64; 6],
-    pub tank: Option<Tank>,
-    pub duration_s: f64,
-    pub dt_s: f64,
-    /// The files this case read (never written over).
-    pub inputs: Vec<PathBuf>,
+    pub loaded: LoadedSpec,
+}
+
+impl std::ops::Deref for Case {
+    type Target = LoadedSpec;
+    fn deref(&self) -> &LoadedSpec {
+        &self.loaded
+    }
+}
+
+impl std::ops::DerefMut for Case {
+    fn deref_mut(&mut self) -> &mut LoadedSpec {
+        &mut self.loaded
+    }
 }
 
 /// The swept values of `--freq` and `--head-deg` (one value each for a single run).
@@ -202,20 +202,16 @@ pub struct Lists {
 
 /// Builds the base case and the value lists from the flags.
 pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
+    case_of(a, a.spec())
+}
+
+/// As [`case`], from `spec` (these flags' spec, with what a command adds to it).
+pub fn case_of(a: &GaitArgs, spec: SimulationSpec) -> anyhow::Result<(Case, Lists)> {
     // Files read and every value checked by the library's spec, its errors in the
     // flags' words.
-    let spec = a.spec();
     let loaded = spec.load().map_err(spec_error)?;
-    let LoadedSpec {
-        robot,
-        model,
-        gait,
-        integrator,
-        files: inputs,
-        ..
-    } = loaded;
-    let (duration_s, dt_s) = (spec.duration_s, spec.dt_s);
-    let GaitSpec { params, joints } = gait;
+    let (duration_s, model) = (spec.duration_s, &loaded.model);
+    let params = loaded.gait.params;
     // The layers again, for where a setting came from (the spec has checked them).
     let model_layer = match &model.gait_defaults {
         Some(g) => GaitOverrides::from_table(g, model.path())?,
@@ -276,29 +272,7 @@ pub fn case(a: &GaitArgs) -> anyhow::Result<(Case, Lists)> {
             num(duration_s)
         );
     }
-    let integrator_name = integrator.name();
-    let tank = spec.tank_size_m.map(|size_m| Tank {
-        size_m,
-        ..Tank::paper()
-    });
-    let twist = spec.initial_twist;
-    let base = Case {
-        robot,
-        model,
-        params,
-        joints,
-        integrator,
-        integrator_name,
-        dynamics: DynamicsOptions {
-            munk_moment: !a.no_munk,
-            planar: !a.six_dof,
-        },
-        twist,
-        tank,
-        duration_s,
-        dt_s,
-        inputs,
-    };
+    let base = Case { loaded };
     // Validate every combination against the robot now, so that errors name the values.
     // A frequency that is not a flag's came from the gait file or the model's defaults.
     let freq_source = match &a.freq {
@@ -319,8 +293,9 @@ impl Case {
     #[must_use]
     pub fn with(&self, freq_hz: f64, head_deg: f64) -> Case {
         let mut c = self.clone();
-        c.params.pectoral_frequency_hz = freq_hz;
-        c.params.head_offset_rad = if c.params.pattern.uses_head() {
+        let p = &mut c.loaded.gait.params;
+        p.pectoral_frequency_hz = freq_hz;
+        p.head_offset_rad = if p.pattern.uses_head() {
             head_deg.to_radians()
         } else {
             0.0
@@ -332,43 +307,15 @@ impl Case {
     /// `freq_source` in the message) for the patterns that move the fins, a fixed time
     /// step that resolves the gait, and a gait the robot's joints can follow.
     pub fn check(&self, freq_source: &str) -> anyhow::Result<()> {
-        let p = &self.params;
+        let p = &self.gait.params;
         if p.pattern.uses_fins() {
             positive(freq_source, p.pectoral_frequency_hz)?;
         }
         // The library's checks before a run (the time step against the gait's fastest
         // oscillation among them), with its keys named as the flags that set them.
-        if let Err(e) = self.simulation()?.check() {
-            return Err(match e {
-                tursiops::Error::InvalidValue { key, value, reason } => {
-                    let flag = match key.as_str() {
-                        "dt_s" => "--dt",
-                        "duration_s" => "--duration",
-                        "initial_twist" => "--initial-twist",
-                        "rtol" => "--rtol",
-                        "atol" => "--atol",
-                        "tank" => "--tank",
-                        other => other,
-                    };
-                    anyhow::anyhow!("{flag} {value}: {reason}")
-                }
-                e => e.into(),
-            });
-        }
-        self.gait()?;
+        self.simulation()?.check().map_err(spec_error)?;
+        PatternGait::with_joints(&self.robot, *p, &self.gait.joints)?;
         Ok(())
-    }
-
-    fn gait(&self) -> anyhow::Result<PatternGait> {
-        Ok(PatternGait::with_joints(
-            &self.robot,
-            self.params,
-            &self.joints,
-        )?)
-    }
-
-    pub fn build_model(&self) -> anyhow::Result<Box<dyn ForceModel>> {
-        Ok(Box::new(self.model.build(&self.robot)?))
     }
 
     pub fn run(&self) -> anyhow::Result<SimulationResult> {
@@ -397,40 +344,10 @@ impl Case {
     }
 
     pub fn simulation(&self) -> anyhow::Result<Simulation> {
-        let sim = Simulation::new(self.robot.clone(), self.build_model()?)
-            .gait(self.params)
-            .joint_names(self.joints.clone())
-            .integrator(self.integrator)
-            .dynamics(self.dynamics)
-            .initial_twist(self.twist)
-            .tank(self.tank)
-            .duration_s(self.duration_s)
-            .dt_s(self.dt_s);
-        Ok(sim)
+        Ok(self.loaded.simulation()?)
     }
 
     pub fn record(&self, r: &SimulationResult) -> RunRecord {
-        let m = &r.metrics;
-        RunRecord {
-            pattern: self.params.pattern.label().to_string(),
-            direction: format!("{:?}", self.params.direction).to_lowercase(),
-            model: self.model.name.clone(),
-            integrator: self.integrator_name.to_string(),
-            pectoral_frequency_hz: self.params.pectoral_frequency_hz,
-            head_offset_deg: angle_deg(self.params.head_offset_rad),
-            yaw_rate_rad_s: m.yaw_rate_rad_s,
-            radius_m: finite(m.radius_m),
-            radius_bl: finite(m.radius_bl),
-            speed_m_s: m.speed_m_s,
-            surge_m_s: m.surge_m_s,
-            settled: m.settled,
-            transient_s: m.transient_s,
-            cycles: m.cycles,
-            period_s: r.period_s,
-            duration_s: self.duration_s,
-            dt_s: self.dt_s,
-            kinetic_energy_start_j: r.kinetic_energy_start_j,
-            kinetic_energy_end_j: r.kinetic_energy_end_j,
-        }
+        self.summary(&self.gait.params, r)
     }
 }

@@ -10,7 +10,7 @@ use tursiops::robot::JointKind;
 use tursiops::{Simulation, SimulationResult};
 
 use crate::args::{BenchArgs, Cli, Command, RobotArgs, SimulateArgs, StabilityArgs};
-use crate::case::{Case, Lists, case, load_model_spec, load_robot, positive};
+use crate::case::{Case, Lists, case, case_of, load_model_spec, load_robot};
 use crate::output::{RunRecord, angle_deg, check_output, write_atomic_with};
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -47,11 +47,11 @@ fn write_csv_head(
     writeln!(
         w,
         "# tursiops simulate: pattern={} pectoral_frequency_hz={} head_offset_deg={} model={} integrator={}",
-        case.params.pattern,
-        case.params.pectoral_frequency_hz,
-        angle_deg(case.params.head_offset_rad),
+        case.gait.params.pattern,
+        case.gait.params.pectoral_frequency_hz,
+        angle_deg(case.gait.params.head_offset_rad),
         case.model.name,
-        case.integrator_name
+        case.integrator.name()
     )?;
     writeln!(
         w,
@@ -208,23 +208,31 @@ pub struct Simulated {
 #[serde(untagged)]
 pub enum SimRecord {
     Open(RunRecord),
-    Heading(crate::control::HeadingRecord),
+    Heading(tursiops::spec::HeadingSummary),
 }
 
 /// The single case `simulate` runs, every flag checked (the `--out` file aside).
 pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
-    let (base, lists) = case(&a.gait)?;
+    // The one case in the spec: its fin frequency and head offset, the heading it turns
+    // to and the control rate (checked whether or not a heading uses it).
+    let mut spec = a.gait.spec();
+    if let Some([f]) = a.gait.freq.as_deref() {
+        spec.gait.pectoral_frequency_hz = Some(*f);
+    }
+    if let Some([h]) = a.gait.head_deg.as_deref() {
+        spec.gait.head_offset_deg = Some(*h);
+    }
+    spec.heading_deg = a.heading_deg;
+    spec.control_rate_hz = a.control_rate_hz;
+    let (base, lists) = case_of(&a.gait, spec)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
-    // Checked whether or not a heading uses it: a value the run ignores is still refused.
-    positive("--control-rate", a.control_rate_hz)?;
-    if let Some(heading) = a.heading_deg {
-        crate::control::check_heading(a, &case, heading)?;
+    if a.heading_deg.is_some() {
         return Ok(case);
     }
     // A setting the pattern does not use, given on the command line: said, not silently
     // dropped (the run is the same without it).
-    let pattern = case.params.pattern;
+    let pattern = case.gait.params.pattern;
     if a.gait.head_deg.is_some() && h != 0.0 && !pattern.uses_head() {
         eprintln!(
             "tursiops: warning: --head-deg {}: pattern {pattern} holds the head straight (Patterns III and IV offset it)",
@@ -251,20 +259,14 @@ struct Plan {
 
 impl Plan {
     fn new(a: &SimulateArgs, case: &Case) -> anyhow::Result<Plan> {
-        Ok(match a.heading_deg {
-            Some(deg) => Plan {
-                sim: case.controlled_simulation(a.control_rate_hz, a.output.record.0)?,
-                heading: Some((
-                    deg,
-                    crate::control::heading_controller(case, deg.to_radians())?,
-                )),
-                open: (),
-            },
-            None => Plan {
-                sim: case.simulation()?.record(a.output.record.0),
-                heading: None,
-                open: (),
-            },
+        let heading = match case.spec.heading_deg {
+            Some(deg) => Some((deg, case.heading_controller(deg.to_radians())?)),
+            None => None,
+        };
+        Ok(Plan {
+            sim: case.simulation()?.record(a.output.record.0),
+            heading,
+            open: (),
         })
     }
 
@@ -277,11 +279,9 @@ impl Plan {
         (&self.sim, controller)
     }
 
-    fn simulated(&self, a: &SimulateArgs, case: &Case, result: SimulationResult) -> Simulated {
+    fn simulated(&self, case: &Case, result: SimulationResult) -> Simulated {
         let record = match self.heading {
-            Some((deg, _)) => {
-                SimRecord::Heading(crate::control::heading_record(a, case, deg, &result))
-            }
+            Some((deg, _)) => SimRecord::Heading(case.heading_summary(deg, &result)),
             None => SimRecord::Open(case.record(&result)),
         };
         Simulated { result, record }
@@ -293,13 +293,13 @@ pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<Simulated> 
     let mut plan = Plan::new(a, case)?;
     let (sim, controller) = plan.parts();
     let result = sim.run_controlled(controller)?;
-    Ok(plan.simulated(a, case, result))
+    Ok(plan.simulated(case, result))
 }
 
 fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let case = simulate_case(&a)?;
     crate::control::record_needs_out(&a.output)?;
-    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+    let inputs: Vec<&Path> = case.files.iter().map(|p| p.as_path()).collect();
     let s = match &a.output.out {
         Some(out) => {
             check_output("--out", out, &inputs)?;
@@ -311,7 +311,7 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
                 run.run(controller)?;
                 run.finish()
             })?;
-            plan.simulated(&a, &case, result)
+            plan.simulated(&case, result)
         }
         None => run_simulate(&a, &case)?,
     };
@@ -386,7 +386,7 @@ fn stability(a: StabilityArgs) -> anyhow::Result<ExitCode> {
     let case = base.with(f, h);
     let s = case.stability()?;
     let rec = StabilityRecord {
-        pattern: case.params.pattern.label().to_string(),
+        pattern: case.gait.params.pattern.label().to_string(),
         model: case.model.name.clone(),
         surge_m_s: s.equilibrium[0],
         sway_m_s: s.equilibrium[1],

@@ -115,9 +115,9 @@ pub fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
     }
     outln!(
         "pattern {}, pectoral {:.3} Hz, head {:.2} deg",
-        base.params.pattern,
+        base.gait.params.pattern,
         f,
-        if base.params.pattern.uses_head() {
+        if base.gait.params.pattern.uses_head() {
             h
         } else {
             0.0

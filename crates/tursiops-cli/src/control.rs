@@ -4,43 +4,14 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
-use tursiops::control::{HeadingController, HeadingGains, WaypointController, WaypointStatus};
-use tursiops::metrics::heading_response;
-use tursiops::{Pattern, Simulation, SimulationResult};
+use tursiops::control::{HeadingGains, WaypointController, WaypointStatus};
+use tursiops::spec::{HEADING_BAND_DEG as BAND_DEG, HeadingSummary};
+use tursiops::{Pattern, Simulation};
 
-use crate::args::{OutArgs, SimulateArgs, TrackArgs};
+use crate::args::{OutArgs, TrackArgs};
 use crate::case::{Case, case, positive};
 use crate::commands::{csv_sink, single};
 use crate::output::check_output;
-
-/// The settling band of `--heading-deg`, degrees.
-const BAND_DEG: f64 = 3.0;
-
-/// The `--json` record of `simulate --heading-deg`: the closed-loop results only (the
-/// controller, not a pattern, moves the head and the pectoral fins).
-#[derive(serde::Serialize)]
-pub struct HeadingRecord {
-    model: String,
-    integrator: String,
-    /// The frequency of the fins' stroke while the controller flaps them, Hz.
-    pectoral_frequency_hz: f64,
-    /// Mean speed over the run's settled part (see `simulate`), m/s.
-    speed_m_s: f64,
-    /// Signed mean surge over the same part, m/s.
-    surge_m_s: f64,
-    duration_s: f64,
-    dt_s: f64,
-    kinetic_energy_start_j: f64,
-    kinetic_energy_end_j: f64,
-    heading_target_deg: f64,
-    /// Target minus final heading, the short way, degrees.
-    heading_error_deg: f64,
-    /// When the heading entered the 3 deg band for good; `null` if it never did.
-    settling_time_s: Option<f64>,
-    overshoot_deg: f64,
-    clipped_commands: u64,
-    control_rate_hz: f64,
-}
 
 /// `--record` names columns of the `--out` file: refused without one.
 pub fn record_needs_out(output: &OutArgs) -> anyhow::Result<()> {
@@ -60,7 +31,7 @@ fn controlled<'c>(
 ) -> anyhow::Result<(Simulation, Vec<&'c Path>)> {
     record_needs_out(output)?;
     positive("--control-rate", control_rate_hz)?;
-    let inputs: Vec<&Path> = case.inputs.iter().map(|p| p.as_path()).collect();
+    let inputs: Vec<&Path> = case.files.iter().map(|p| p.as_path()).collect();
     if let Some(out) = &output.out {
         check_output("--out", out, &inputs)?;
     }
@@ -68,42 +39,10 @@ fn controlled<'c>(
     Ok((sim, inputs))
 }
 
-/// The checks of `--heading-deg H` and `--control-rate` before a run: the heading within
-/// half a turn, enough controller calls, and no pattern or head offset (the controller
-/// moves the head and fins itself; their stroke is the case's).
-pub fn check_heading(a: &SimulateArgs, case: &Case, heading_deg: f64) -> anyhow::Result<()> {
-    if !heading_deg.is_finite() {
-        bail!("--heading-deg {heading_deg}: must be finite");
-    }
-    if heading_deg.abs() > 180.0 {
-        let same = (heading_deg + 180.0).rem_euclid(360.0) - 180.0;
-        bail!(
-            "--heading-deg {}: outside -180..180 (the same heading is {})",
-            crate::output::num(heading_deg),
-            crate::output::num(same)
-        );
-    }
-    no_pattern(
-        case,
-        &format!("--heading-deg {}", crate::output::num(heading_deg)),
-    )?;
-    let rate = positive("--control-rate", a.control_rate_hz)?;
-    if rate * case.duration_s < 10.0 {
-        bail!(
-            "--control-rate {}: fewer than ten controller calls in the {} s run; at least {} Hz",
-            crate::output::num(rate),
-            crate::output::num(case.duration_s),
-            crate::output::num(10.0 / case.duration_s)
-        );
-    }
-    heading_controller(case, 0.0)?;
-    Ok(())
-}
-
 /// A controller steers with the head and the pectoral fins itself: a pattern or head
 /// offset it would ignore is refused (`what` names the flag that closes the loop).
 fn no_pattern(case: &Case, what: &str) -> anyhow::Result<()> {
-    let p = &case.params;
+    let p = &case.gait.params;
     if p.pattern != Pattern::Straight || p.head_offset_rad != 0.0 {
         bail!(
             "{what}: the controller steers with the head and the pectoral fins itself, so pattern {} with a head offset of {} deg would be ignored; leave out --pattern and --head-deg",
@@ -114,51 +53,8 @@ fn no_pattern(case: &Case, what: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The heading controller to `target_rad` with the case's robot, joint names and fin
-/// stroke.
-pub fn heading_controller(case: &Case, target_rad: f64) -> anyhow::Result<HeadingController> {
-    HeadingController::with_joints(
-        &case.robot,
-        target_rad,
-        HeadingGains::default(),
-        &case.joints,
-        case.params,
-    )
-    .context("--heading-deg")
-}
-
-/// The record of a `simulate --heading-deg H` run (checked by [`check_heading`]).
-pub fn heading_record(
-    a: &SimulateArgs,
-    case: &Case,
-    heading_deg: f64,
-    result: &SimulationResult,
-) -> HeadingRecord {
-    let t = &result.trajectory;
-    let target = heading_deg.to_radians();
-    let h = heading_response(&t.t_s, &t.yaw_rad, target, BAND_DEG.to_radians());
-    let run = case.record(result);
-    HeadingRecord {
-        model: run.model,
-        integrator: run.integrator,
-        pectoral_frequency_hz: run.pectoral_frequency_hz,
-        speed_m_s: run.speed_m_s,
-        surge_m_s: run.surge_m_s,
-        duration_s: run.duration_s,
-        dt_s: run.dt_s,
-        kinetic_energy_start_j: run.kinetic_energy_start_j,
-        kinetic_energy_end_j: run.kinetic_energy_end_j,
-        heading_target_deg: heading_deg,
-        heading_error_deg: h.final_error_rad.to_degrees(),
-        settling_time_s: h.settling_time_s,
-        overshoot_deg: h.overshoot_rad.to_degrees(),
-        clipped_commands: result.clipped.total(),
-        control_rate_hz: a.control_rate_hz,
-    }
-}
-
 /// The text output of `simulate --heading-deg`.
-pub fn print_heading(rec: &HeadingRecord) -> std::io::Result<()> {
+pub fn print_heading(rec: &HeadingSummary) -> std::io::Result<()> {
     outln!(
         "heading control to {:.2} deg, model {}, integrator {}",
         rec.heading_target_deg,
@@ -228,7 +124,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         HeadingGains::default(),
     )
     .context("--waypoints")?
-    .steered_by(heading_controller(&case, 0.0)?);
+    .steered_by(case.heading_controller(0.0)?);
     // The course in the CSV's head, for `plot --trajectory` to draw.
     let course: Vec<String> = a
         .waypoints
@@ -282,7 +178,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         extent_m: [extent(&t.x_m), extent(&t.y_m)],
         clipped_commands: clipped,
         model: case.model.name.clone(),
-        integrator: case.integrator_name.to_string(),
+        integrator: case.integrator.name().to_string(),
         control_rate_hz: a.control_rate_hz,
     };
     if a.json {
@@ -294,7 +190,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
             rec.waypoints_total,
             match status.finished_at_s {
                 Some(t) => format!(" at {t:.2} s"),
-                None => format!(" (not all in {:.1} s)", case.duration_s),
+                None => format!(" (not all in {:.1} s)", case.spec.duration_s),
             }
         );
         outln!("  max cross-track   {:.3} m", rec.max_cross_track_m);

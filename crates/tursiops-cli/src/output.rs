@@ -6,33 +6,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, bail};
-use serde::Serialize;
 
-/// One simulated case, with the JSON keys of the CLI contract (DESIGN.md).
-#[derive(Debug, Clone, Serialize)]
-pub struct RunRecord {
-    pub pattern: String,
-    pub direction: String,
-    pub model: String,
-    pub integrator: String,
-    pub pectoral_frequency_hz: f64,
-    pub head_offset_deg: f64,
-    pub yaw_rate_rad_s: f64,
-    /// `null` for a straight path.
-    pub radius_m: Option<f64>,
-    pub radius_bl: Option<f64>,
-    pub speed_m_s: f64,
-    /// Signed mean surge: negative when the robot swims tail first.
-    pub surge_m_s: f64,
-    pub settled: bool,
-    pub transient_s: f64,
-    pub cycles: usize,
-    pub period_s: f64,
-    pub duration_s: f64,
-    pub dt_s: f64,
-    pub kinetic_energy_start_j: f64,
-    pub kinetic_energy_end_j: f64,
-}
+/// One simulated case, with the JSON keys of the CLI contract (DESIGN.md): the library's.
+pub type RunRecord = tursiops::spec::RunSummary;
 
 /// Temporary files being written, removed by the signal handler on SIGINT or SIGTERM.
 static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -226,9 +202,7 @@ pub fn finite(v: f64) -> Option<f64> {
 /// that `--head-deg 30` prints `30`, not the `29.999999999999996` of the round trip
 /// through radians.
 pub fn angle_deg(rad: f64) -> f64 {
-    let deg = rad.to_degrees();
-    let rounded = (deg * 1e9).round() / 1e9;
-    if rounded.is_finite() { rounded } else { deg }
+    tursiops::spec::rounded_deg(rad)
 }
 
 #[cfg(test)]

@@ -205,7 +205,7 @@ struct Line {
 fn sweep_svg(a: &PlotArgs) -> anyhow::Result<(String, Vec<PathBuf>)> {
     let (base, lists) = case(&a.gait)?;
     let mut bases = Vec::new();
-    let mut inputs = base.inputs.clone();
+    let mut inputs = base.files.clone();
     if a.models.is_empty() {
         bases.push(base.clone());
     } else {
@@ -260,7 +260,7 @@ fn sweep_svg(a: &PlotArgs) -> anyhow::Result<(String, Vec<PathBuf>)> {
     let paper = reference
         .series
         .iter()
-        .find(|s| s.pattern == base.params.pattern.label() && s.sweep == swept.key());
+        .find(|s| s.pattern == base.gait.params.pattern.label() && s.sweep == swept.key());
     let xlabel = if swept == Swept::HeadOffset {
         "head offset (deg)"
     } else {
@@ -269,15 +269,15 @@ fn sweep_svg(a: &PlotArgs) -> anyhow::Result<(String, Vec<PathBuf>)> {
     let title = if bases.len() == 1 {
         format!(
             "Pattern {} ({}), model {}",
-            base.params.pattern,
-            format!("{:?}", base.params.direction).to_lowercase(),
+            base.gait.params.pattern,
+            format!("{:?}", base.gait.params.direction).to_lowercase(),
             base.model.name
         )
     } else {
         format!(
             "Pattern {} ({}): {} theories",
-            base.params.pattern,
-            format!("{:?}", base.params.direction).to_lowercase(),
+            base.gait.params.pattern,
+            format!("{:?}", base.gait.params.direction).to_lowercase(),
             bases.len()
         )
     };

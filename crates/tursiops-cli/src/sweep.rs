@@ -16,7 +16,7 @@ use tursiops::gait::{GaitParams, GaitSpec};
 
 use crate::args::SweepArgs;
 use crate::case::{Case, Lists, case};
-use crate::output::{RunRecord, angle_deg};
+use crate::output::RunRecord;
 
 /// The most worker threads a command starts.
 pub const MAX_THREADS: usize = 256;
@@ -360,18 +360,8 @@ fn toml_tables(text: &str, path: &Path) -> anyhow::Result<Vec<(String, toml::Tab
 }
 
 /// A case that did not run to its metrics: its settings and the reason, one line.
-#[derive(Debug, Serialize)]
-pub struct FailedCase {
-    pattern: String,
-    direction: String,
-    model: String,
-    integrator: String,
-    pectoral_frequency_hz: f64,
-    head_offset_deg: f64,
-    duration_s: f64,
-    dt_s: f64,
-    error: String,
-}
+/// The row of a case that failed: the library's.
+pub type FailedCase = tursiops::spec::FailedRun;
 
 #[derive(Debug, Serialize)]
 #[serde(untagged)]
@@ -398,17 +388,7 @@ fn failed(c: &Case, e: &anyhow::Error) -> FailedCase {
 
 /// The row of a case that failed with `message`: its settings and the message.
 pub fn failure_row(c: &Case, message: &str) -> FailedCase {
-    FailedCase {
-        pattern: c.params.pattern.label().to_string(),
-        direction: format!("{:?}", c.params.direction).to_lowercase(),
-        model: c.model.name.clone(),
-        integrator: c.integrator_name.to_string(),
-        pectoral_frequency_hz: c.params.pectoral_frequency_hz,
-        head_offset_deg: angle_deg(c.params.head_offset_rad),
-        duration_s: c.duration_s,
-        dt_s: c.dt_s,
-        error: message.to_string(),
-    }
+    c.failure(&c.gait.params, message)
 }
 
 /// How rows are written.
@@ -436,7 +416,7 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
                 );
             }
             let start = base.with(lists.freq_hz[0], lists.head_deg[0]);
-            let cases = read_cases(path, start.params)?;
+            let cases = read_cases(path, start.gait.params)?;
             let keys: Vec<String> = cases
                 .iter()
                 .flat_map(|c| c.settings.keys().cloned())
@@ -453,14 +433,14 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         None => {
             let (cases, swept) = list_cases(&base, &lists)?;
             let ignored = match swept {
-                Swept::Frequency if !base.params.pattern.uses_fins() => Some("the fins"),
-                Swept::HeadOffset if !base.params.pattern.uses_head() => Some("the head"),
+                Swept::Frequency if !base.gait.params.pattern.uses_fins() => Some("the fins"),
+                Swept::HeadOffset if !base.gait.params.pattern.uses_head() => Some("the head"),
                 _ => None,
             };
             if let (Some(what), true) = (ignored, cases.len() > 1) {
                 eprintln!(
                     "tursiops: warning: pattern {} does not move {what}: every case of this sweep of {} is the same",
-                    base.params.pattern,
+                    base.gait.params.pattern,
                     swept.key()
                 );
             }
@@ -472,7 +452,7 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         match &file_cases {
             Some((start, cases)) => {
                 let mut c = start.clone();
-                c.params = cases[i].params;
+                c.gait.params = cases[i].params;
                 c
             }
             None => list[i].clone(),
@@ -496,8 +476,8 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
             writeln!(
                 stdout,
                 "pattern {} ({}), model {}, swept {swept_label}",
-                base.params.pattern,
-                format!("{:?}", base.params.direction).to_lowercase(),
+                base.gait.params.pattern,
+                format!("{:?}", base.gait.params.direction).to_lowercase(),
                 base.model.name
             )?;
             writeln!(
