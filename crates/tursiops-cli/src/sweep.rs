@@ -3,12 +3,9 @@
 //! computed, so memory does not grow with the number of cases; a case that fails gives a
 //! row with its message and the others go on.
 
-use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
 
 use anyhow::{Context, bail};
 use serde::Serialize;
@@ -63,37 +60,9 @@ where
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    let result = std::thread::scope(|s| {
-        let (tx, rx) = mpsc::channel::<(usize, T)>();
-        for _ in 0..threads.max(1) {
-            let tx = tx.clone();
-            let (next, stop, work) = (&next, &stop, &work);
-            s.spawn(move || {
-                while !stop.load(Ordering::Relaxed) {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= n || tx.send((i, work(i))).is_err() {
-                        break;
-                    }
-                }
-            });
-        }
-        drop(tx);
-        let mut pending: BTreeMap<usize, T> = BTreeMap::new();
-        let mut want = 0;
-        for (i, r) in rx {
-            pending.insert(i, r);
-            while let Some(r) = pending.remove(&want) {
-                bar.inc(1);
-                if let Err(e) = bar.suspend(|| emit(want, r)) {
-                    stop.store(true, Ordering::Relaxed);
-                    return Err(e);
-                }
-                want += 1;
-            }
-        }
-        Ok(())
+    let result = tursiops::sweep::ordered(n, threads, work, |i, r| {
+        bar.inc(1);
+        bar.suspend(|| emit(i, r))
     });
     bar.finish_and_clear();
     result
