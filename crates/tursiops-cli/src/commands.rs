@@ -196,12 +196,6 @@ pub fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
     Ok((lists.freq_hz[0], lists.head_deg[0]))
 }
 
-/// What `simulate` computed: the run and the record its `--json` prints.
-pub struct Simulated {
-    pub result: SimulationResult,
-    pub record: SimRecord,
-}
-
 /// The `--json` record of `simulate`: the run's, with the heading response after
 /// `--heading-deg`.
 #[derive(serde::Serialize)]
@@ -279,21 +273,20 @@ impl Plan {
         (&self.sim, controller)
     }
 
-    fn simulated(&self, case: &Case, result: SimulationResult) -> Simulated {
-        let record = match self.heading {
-            Some((deg, _)) => SimRecord::Heading(case.heading_summary(deg, &result)),
-            None => SimRecord::Open(case.record(&result)),
-        };
-        Simulated { result, record }
+    fn simulated(&self, case: &Case, result: &SimulationResult) -> SimRecord {
+        match self.heading {
+            Some((deg, _)) => SimRecord::Heading(case.heading_summary(deg, result)),
+            None => SimRecord::Open(case.record(result)),
+        }
     }
 }
 
 /// Runs a case of [`simulate_case`], recording the `--record` columns.
-pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<Simulated> {
+pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<SimRecord> {
     let mut plan = Plan::new(a, case)?;
     let (sim, controller) = plan.parts();
     let result = sim.run_controlled(controller)?;
-    Ok(plan.simulated(case, result))
+    Ok(plan.simulated(case, &result))
 }
 
 fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
@@ -311,15 +304,15 @@ fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
                 run.run(controller)?;
                 run.finish()
             })?;
-            plan.simulated(&case, result)
+            plan.simulated(&case, &result)
         }
         None => run_simulate(&a, &case)?,
     };
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&s.record)?);
+        outln!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(ExitCode::SUCCESS);
     }
-    match &s.record {
+    match &s {
         SimRecord::Open(rec) => {
             print_record(rec)?;
             if !rec.settled {

@@ -1,7 +1,7 @@
 //! The `tursiops` command-line tool, as a library: [`main`] is the binary's whole body
-//! (see `tursiops --help` and the README), and [`embed`] runs the command line's
-//! simulations from another program with the same parsing, checks, messages and records
-//! (the Python bindings are built on it).
+//! (see `tursiops --help` and the README). It parses flags into the library's
+//! [`SimulationSpec`](tursiops::spec::SimulationSpec) and writes the results; the
+//! simulations, their checks and their records are the library's.
 
 /// `println!` that returns the write's error instead of panicking: a closed reader
 /// (`tursiops simulate --json | head -c0`) ends the command, and `main` exits quietly with
@@ -24,7 +24,6 @@ mod case;
 mod commands;
 mod compare;
 mod control;
-pub mod embed;
 mod forces;
 #[cfg(test)]
 mod fuzz;

@@ -129,11 +129,12 @@ impl HeadingTasks {
     /// stepped on `threads` threads; the pectoral swing at full action is `fin_max_rad`
     /// (within the joints' limits).
     #[new]
+    #[pyo3(signature = (n, threads, fin_max_rad, **kwargs))]
     fn new(
-        args: Vec<String>,
         n: usize,
         threads: usize,
         fin_max_rad: f64,
+        kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
     ) -> PyResult<HeadingTasks> {
         if n == 0 {
             return Err(PyValueError::new_err("num_envs 0: must be at least 1"));
@@ -144,12 +145,9 @@ impl HeadingTasks {
                 fin_max_rad.to_degrees()
             )));
         }
-        let case = crate::parse(args, None)?;
+        let (case, record) = crate::load(kwargs, "HeadingTasks")?;
         let tasks = (0..n)
-            .map(|_| {
-                let sim = case.simulation().map_err(|e| crate::py_err(&e))?;
-                Task::new(sim, fin_max_rad)
-            })
+            .map(|_| Task::new(crate::stepping::stepped(&case, record)?, fin_max_rad))
             .collect::<PyResult<Vec<_>>>()?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads.clamp(1, n))

@@ -1,43 +1,33 @@
 //! `tursiops._native`, the extension module behind the Python package `tursiops`.
 //!
-//! The Python layer (`python/tursiops/`) turns keyword arguments into the arguments of
-//! `tursiops simulate` and calls this module, which parses, checks and runs them through
-//! [`tursiops_cli::embed`]: the same parser, the same messages and the same records as
-//! the command line. Every run releases the GIL.
+//! The Python layer (`python/tursiops/`) passes its keyword arguments here as they are;
+//! `kwargs.rs` puts them onto the library's [`SimulationSpec`](tursiops::spec::SimulationSpec),
+//! which reads the files and checks every value, and the runs are the library's: the same
+//! code, and so the same numbers, as the command line's. Every run releases the GIL.
 
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use tursiops::Trajectory;
-use tursiops_cli::embed::{self, ErrorKind, SimulateCase};
+use tursiops::spec::{LoadedSpec, Summary};
 
 mod heading;
+mod kwargs;
 mod stepping;
 
-/// A Python exception for an embedded error: `ValueError` for refused input,
-/// `RuntimeError` for a run that failed.
-fn py_err(e: &embed::Error) -> PyErr {
-    match e.kind {
-        ErrorKind::Input => PyValueError::new_err(e.message.clone()),
-        ErrorKind::Run => PyRuntimeError::new_err(e.message.clone()),
-    }
+/// The spec of `kwargs`, loaded (files read, every value checked), and its recorded
+/// columns; a refused value raises `ValueError` naming its keyword.
+fn load(
+    kwargs: Option<&Bound<'_, PyDict>>,
+    caller: &str,
+) -> PyResult<(LoadedSpec, tursiops::Record)> {
+    let (spec, record) = kwargs::spec_of(kwargs, caller)?;
+    Ok((spec.load().map_err(kwargs::input_error)?, record))
 }
 
 /// Locks a class's state (poisoned only by a panic in an earlier call).
 fn lock<T>(m: &std::sync::Mutex<T>) -> PyResult<std::sync::MutexGuard<'_, T>> {
     m.lock()
-        .map_err(|_| PyRuntimeError::new_err("an earlier call panicked"))
-}
-
-/// Parses one case, its message prefixed by `label` when given.
-fn parse(args: Vec<String>, label: Option<&str>) -> PyResult<SimulateCase> {
-    SimulateCase::parse(args).map_err(|e| match label {
-        None => py_err(&e),
-        Some(l) => py_err(&embed::Error {
-            message: format!("{l}: {}", e.message),
-            ..e
-        }),
-    })
+        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("an earlier call panicked"))
 }
 
 /// A column of floats as little-endian bytes (`numpy.frombuffer(b, "<f8")`).
@@ -102,81 +92,115 @@ fn trajectory_columns<'py>(
     Ok(d)
 }
 
-/// The options of `tursiops simulate` an embedded run takes: `(name, takes_value,
-/// help)`, names with dashes.
+/// The keyword arguments the simulating functions take, with their help.
 #[pyfunction]
-fn options() -> Vec<(String, bool, String)> {
-    embed::options()
-        .into_iter()
-        .map(|o| (o.name, o.takes_value, o.help))
-        .collect()
+fn keywords() -> Vec<(&'static str, &'static str)> {
+    kwargs::keywords()
 }
 
-/// Parses and checks a case without running it.
+/// Checks a case without running it.
 #[pyfunction]
-fn check(args: Vec<String>) -> PyResult<()> {
-    parse(args, None).map(|_| ())
+#[pyo3(signature = (**kwargs))]
+fn check(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    load(kwargs, "check").map(|_| ())
 }
 
-/// Runs one case: its JSON record and, when asked, its trajectory's columns.
+/// A summary as JSON text (one line).
+fn summary_json(s: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(s).map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+}
+
+/// Runs one case: its record as JSON text and, when asked, its trajectory's columns.
 #[pyfunction]
-#[pyo3(signature = (args, trajectory=false))]
+#[pyo3(signature = (trajectory=false, **kwargs))]
 fn simulate<'py>(
     py: Python<'py>,
-    args: Vec<String>,
     trajectory: bool,
+    kwargs: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>)> {
-    let case = parse(args, None)?;
-    let run = py.detach(|| case.run()).map_err(|e| py_err(&e))?;
+    let (loaded, record) = load(kwargs, "simulate")?;
+    let outcome = py
+        .detach(|| loaded.run(record))
+        .map_err(|e| kwargs::run_error(&e))?;
+    let json = match &outcome.summary {
+        Summary::Open(s) => summary_json(s)?,
+        Summary::Heading(s) => summary_json(s)?,
+    };
     let columns = if trajectory {
-        let names: Vec<String> = case
-            .robot()
+        let names: Vec<String> = loaded
+            .robot
             .joints()
             .iter()
             .map(|j| j.name.clone())
             .collect();
-        Some(trajectory_columns(py, &run.result.trajectory, &names)?)
+        Some(trajectory_columns(py, &outcome.result.trajectory, &names)?)
     } else {
         None
     };
-    Ok((run.json, columns))
+    Ok((json, columns))
 }
 
-/// Runs many cases on `threads` Rust threads with the GIL released; the JSON rows in
-/// input order. Every case is parsed and checked before any runs (a refused one raises
-/// `ValueError` naming it). `progress(done, total)` is called as results arrive in order;
-/// Ctrl-C stops the workers after their current cases.
+/// Runs many cases (each a dict of keyword arguments) on `threads` Rust threads with the
+/// GIL released; the JSON rows in input order, a failed run's row its settings and
+/// `"error"`. Every case is checked before any runs (a refused one raises `ValueError`
+/// naming it). `progress(done, total)` is called as results arrive in order; Ctrl-C
+/// stops the workers after their current cases.
 #[pyfunction]
 #[pyo3(signature = (cases, threads, progress=None))]
 fn sweep(
     py: Python<'_>,
-    cases: Vec<Vec<String>>,
+    cases: Vec<Bound<'_, PyDict>>,
     threads: usize,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Vec<String>> {
-    let parsed = cases
-        .into_iter()
-        .enumerate()
-        .map(|(i, args)| parse(args, Some(&format!("case {i}"))))
-        .collect::<PyResult<Vec<_>>>()?;
-    let total = parsed.len();
+    let mut loaded = Vec::with_capacity(cases.len());
+    for (i, c) in cases.iter().enumerate() {
+        let (spec, record) = load(Some(c), "sweep").map_err(|e| {
+            let message = e.value(py).to_string();
+            if e.is_instance_of::<pyo3::exceptions::PyTypeError>(py) {
+                pyo3::exceptions::PyTypeError::new_err(format!("case {i}: {message}"))
+            } else {
+                pyo3::exceptions::PyValueError::new_err(format!("case {i}: {message}"))
+            }
+        })?;
+        loaded.push((spec, record));
+    }
+    let specs: Vec<LoadedSpec> = loaded.iter().map(|(s, _)| s.clone()).collect();
+    let records: Vec<tursiops::Record> = loaded.iter().map(|(_, r)| *r).collect();
+    let total = specs.len();
+    let mut rows = Vec::with_capacity(total);
     py.detach(|| {
-        embed::sweep(&parsed, threads, |i, _| {
-            Python::attach(|py| {
-                py.check_signals()?;
-                if let Some(p) = &progress {
-                    p.call1(py, (i + 1, total))?;
-                }
-                Ok::<(), PyErr>(())
-            })
-        })
-    })
+        tursiops::sweep::ordered(
+            total,
+            threads.max(1),
+            |i| specs[i].run(records[i]),
+            |i, outcome| {
+                rows.push(match outcome {
+                    Ok(o) => match &o.summary {
+                        Summary::Open(s) => summary_json(s)?,
+                        Summary::Heading(s) => summary_json(s)?,
+                    },
+                    Err(e) => summary_json(
+                        &specs[i].failure(&specs[i].gait.params, &kwargs::one_line(&e.to_string())),
+                    )?,
+                });
+                Python::attach(|py| {
+                    py.check_signals()?;
+                    if let Some(p) = &progress {
+                        p.call1(py, (i + 1, total))?;
+                    }
+                    Ok::<(), PyErr>(())
+                })
+            },
+        )
+    })?;
+    Ok(rows)
 }
 
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(options, m)?)?;
+    m.add_function(wrap_pyfunction!(keywords, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;

@@ -7,8 +7,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tursiops::control::JointCommand;
 use tursiops::robot::JointId;
+use tursiops::spec::LoadedSpec;
 use tursiops::{Simulation as Sim, Stepper};
-use tursiops_cli::embed::SimulateCase;
 
 self_cell::self_cell!(
     /// A simulation and the run stepping it.
@@ -43,7 +43,7 @@ impl Run {
 #[pyclass(module = "tursiops._native", frozen)]
 pub struct Simulation {
     run: Mutex<Run>,
-    case: SimulateCase,
+    case: LoadedSpec,
 }
 
 impl Simulation {
@@ -55,9 +55,10 @@ impl Simulation {
 #[pymethods]
 impl Simulation {
     #[new]
-    fn new(args: Vec<String>) -> PyResult<Simulation> {
-        let case = crate::parse(args, None)?;
-        let sim = case.simulation().map_err(|e| crate::py_err(&e))?;
+    #[pyo3(signature = (**kwargs))]
+    fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Simulation> {
+        let (case, record) = crate::load(kwargs, "Simulation")?;
+        let sim = stepped(&case, record)?;
         Ok(Simulation {
             run: Mutex::new(Run::begin(sim)?),
             case,
@@ -86,7 +87,7 @@ impl Simulation {
     #[getter]
     fn joint_names(&self) -> Vec<String> {
         self.case
-            .robot()
+            .robot
             .joints()
             .iter()
             .map(|j| j.name.clone())
@@ -97,7 +98,7 @@ impl Simulation {
     #[getter]
     fn joint_limits(&self) -> Vec<(String, Option<(f64, f64)>)> {
         self.case
-            .robot()
+            .robot
             .joints()
             .iter()
             .map(|j| (j.name.clone(), j.limits_rad()))
@@ -122,7 +123,7 @@ impl Simulation {
                 .collect())
         })?;
         let d = PyDict::new(py);
-        for (j, m) in self.case.robot().joints().iter().zip(motions) {
+        for (j, m) in self.case.robot.joints().iter().zip(motions) {
             d.set_item(&j.name, m)?;
         }
         Ok(d)
@@ -185,7 +186,7 @@ impl Simulation {
     fn record_json(&self, py: Python<'_>) -> PyResult<String> {
         let result =
             py.detach(|| self.with(|r| r.borrow_dependent().result().map_err(|e| run_err(&e))))?;
-        Ok(self.case.record_json(&result))
+        crate::summary_json(&self.case.summary(&self.case.gait.params, &result))
     }
 
     /// The trajectory so far, its columns as bytes of little-endian floats.
@@ -193,6 +194,20 @@ impl Simulation {
         let names = self.joint_names();
         self.with(|r| crate::trajectory_columns(py, r.borrow_dependent().trajectory(), &names))
     }
+}
+
+/// The simulation of a stepped run of `case`, recording `record`: the caller's commands
+/// drive it, so a heading (a closed loop of its own) is refused.
+pub fn stepped(case: &LoadedSpec, record: tursiops::Record) -> PyResult<Sim> {
+    if case.spec.heading_deg.is_some() {
+        return Err(PyValueError::new_err(
+            "heading_deg: a stepped simulation takes its commands from the caller",
+        ));
+    }
+    Ok(case
+        .simulation()
+        .map_err(crate::kwargs::input_error)?
+        .record(record))
 }
 
 /// A state as a dict of named floats (world pose, body twist).

@@ -15,7 +15,7 @@ CASES = [dict(pattern="IV", freq=f, head_deg=h, duration=30) for f in (0.5, 1, 1
 
 def test_bad_cases_are_refused_before_ray_starts():
     assert not ray.is_initialized()
-    with pytest.raises(ValueError, match="^case 1: invalid value .VI. for .--pattern"):
+    with pytest.raises(ValueError, match="^case 1: pattern=\"VI\": expected one of straight"):
         tursiops.distributed.sweep([CASES[0], dict(pattern="VI")])
     with pytest.raises(ValueError, match="cases_per_task"):
         tursiops.distributed.sweep(CASES, cases_per_task=0)

@@ -105,7 +105,7 @@ def test_bad_settings_are_refused():
         DolphinHeadingEnv(step_s=0)
     with pytest.raises(ValueError, match="fin_max_deg"):
         DolphinHeadingEnv(fin_max_deg=-1)
-    with pytest.raises(ValueError, match="--model"):
+    with pytest.raises(ValueError, match="no/such.toml: cannot read"):
         DolphinHeadingEnv(model="no/such.toml")
     with pytest.raises(ValueError, match="num_envs"):
         DolphinHeadingVectorEnv(num_envs=0)

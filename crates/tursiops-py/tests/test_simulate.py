@@ -43,26 +43,26 @@ def test_heading_control_record_matches_the_cli(cli_json):
 
 
 @pytest.mark.parametrize(
-    "kwargs, args",
+    "kwargs, args, message",
     [
-        (dict(duration=-1), ["--duration=-1"]),
-        (dict(pattern="V"), ["--pattern", "V"]),
-        (dict(freq=[1, 2]), ["--freq", "1,2"]),
-        (dict(model="no/such/model.toml"), ["--model", "no/such/model.toml"]),
-        (dict(integrator="leapfrog"), ["--integrator", "leapfrog"]),
-        (dict(dt=0.5, duration=10), ["--dt", "0.5", "--duration", "10"]),
-        (dict(tank="paper"), ["--tank", "paper"]),
-        (dict(freq=math.nan, pattern="I"), ["--freq", "NaN", "--pattern", "I"]),
+        (dict(duration=-1), ["--duration=-1"], "duration=-1: must be a finite positive number"),
+        (dict(pattern="V"), ["--pattern", "V"], 'pattern="V": expected one of straight, I, II, III, IV'),
+        (dict(freq=[1, 2]), ["--freq", "1,2"], "freq: one value per case"),
+        (dict(model="no/such/model.toml"), ["--model", "no/such/model.toml"], "no/such/model.toml: cannot read"),
+        (dict(integrator="leapfrog"), ["--integrator", "leapfrog"], 'integrator="leapfrog": expected one of rk4'),
+        (dict(dt=0.5, duration=10), ["--dt", "0.5", "--duration", "10"], "dt=0.5: too coarse for the gait"),
+        (dict(tank="paper"), ["--tank", "paper"], "tank=walls: tank walls need the rapier integrator"),
+        (dict(freq=math.nan, pattern="I"), ["--freq", "NaN", "--pattern", "I"], "freq=NaN: must be positive"),
     ],
 )
-def test_bad_input_raises_value_error_with_the_cli_message(kwargs, args, cli_error):
+def test_bad_input_raises_value_error_naming_the_keyword_where_the_cli_refuses_it(kwargs, args, message, cli_error):
     with pytest.raises(ValueError) as e:
         tursiops.simulate(**kwargs)
-    message = cli_error("simulate", *args)
-    # The CLI names the value as typed; Python typed it as repr() gives it.
-    assert str(e.value) == message.replace("'NaN'", "'nan'").replace("`NaN`", "`nan`")
+    assert str(e.value).startswith(message), str(e.value)
+    assert "\n" not in str(e.value)
     with pytest.raises(ValueError):
         tursiops.check(**kwargs)
+    cli_error("simulate", *args)  # refused there too (exit status 2)
 
 
 def test_python_level_mistakes_are_type_errors():
@@ -76,12 +76,22 @@ def test_python_level_mistakes_are_type_errors():
         tursiops.simulate(freq={"a": 1})
 
 
-def test_the_output_options_are_not_keywords():
-    for k in ("out", "json"):
-        assert k not in tursiops.options()
-        with pytest.raises(TypeError):
-            tursiops.simulate(**{k: "x"})
+def test_the_keywords_are_the_library_table_and_json_is_not_one():
+    assert "json" not in tursiops.options()
+    with pytest.raises(TypeError):
+        tursiops.simulate(json=True)
     assert "head_deg" in tursiops.options() and tursiops.options()["head_deg"]
+    assert set(tursiops.options()) == set(tursiops.Case.__annotations__)
+    assert tursiops.__version__ and tursiops.__version__[0].isdigit()
+
+
+def test_out_writes_the_trajectory_csv_that_analyze_reads(cli_json, tmp_path):
+    out = tmp_path / "run.csv"
+    r = tursiops.simulate(pattern="III", head_deg=20, duration=20, out=out)
+    assert "trajectory" not in r
+    a = cli_json("analyze", "--trajectory", out, "--json")
+    assert a["yaw_rate_rad_s"] == pytest.approx(r["yaw_rate_rad_s"], rel=1e-3)
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith("tursiops-partial")]
 
 
 def test_a_failed_run_raises_runtime_error():

@@ -80,9 +80,9 @@ def test_bad_use_raises():
         sim.command("no_such_joint", 0.1)
     with pytest.raises(ValueError, match="head_yaw"):
         sim.command("head_yaw", math.nan)
-    with pytest.raises(ValueError, match="--heading-deg"):
+    with pytest.raises(ValueError, match="^heading_deg: a stepped simulation"):
         tursiops.Simulation(heading_deg=30)
-    with pytest.raises(ValueError, match="--control-rate"):
+    with pytest.raises(ValueError, match="^control_rate=0: must be finite and positive"):
         tursiops.Simulation(control_rate=0)
-    with pytest.raises(ValueError, match="--duration"):
+    with pytest.raises(ValueError, match="^duration=-2: must be a finite positive number"):
         tursiops.Simulation(duration=-2)

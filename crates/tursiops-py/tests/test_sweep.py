@@ -29,11 +29,13 @@ def test_each_row_is_what_simulate_returns():
 
 def test_a_refused_case_is_named_before_anything_runs():
     calls = []
-    with pytest.raises(ValueError, match=r"^case 2: --duration -3: must be a finite positive number$"):
+    with pytest.raises(ValueError, match=r"^case 2: duration=-3: must be a finite positive number$"):
         tursiops.sweep([CASES[0], CASES[1], dict(duration=-3)], progress=lambda d, n: calls.append(d))
     assert calls == []
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="^case 0: sweep.. got an unexpected keyword argument 'frequency'"):
         tursiops.sweep([dict(frequency=1)])
+    with pytest.raises(TypeError, match="^case 0: expected a dict"):
+        tursiops.sweep([1, 2])
 
 
 def test_a_failed_run_gives_an_error_row_and_the_others_go_on():

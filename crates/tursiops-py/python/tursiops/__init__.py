@@ -1,18 +1,22 @@
 """tursiops: fin hydrodynamics and turning manoeuvres of bionic underwater robots.
 
 The Python face of the Rust library and command-line tool. Every function takes the
-options of ``tursiops simulate`` as keyword arguments, with underscores for dashes
-(``head_deg=20`` is ``--head-deg 20``), and goes through the command line's own parser and
-checks: it accepts what the command line accepts, refuses what it refuses with the same
-one-line message (as :class:`ValueError`), and returns the record ``simulate --json``
-prints, bit for bit.
+settings of one simulation as keyword arguments (:class:`Case` lists them, with their
+types: ``pattern="III"``, ``head_deg=20``, ``duration=60`` ...), which the library puts
+onto its simulation spec, checks (a refused value raises :class:`ValueError` naming its
+keyword) and runs with the same code as the command line, so the numbers are the same,
+bit for bit. Results are :class:`RunSummary` (or :class:`HeadingSummary`) dicts with the
+fields of ``tursiops simulate --json``.
 
 >>> import tursiops
 >>> r = tursiops.simulate(pattern="III", head_deg=20, duration=60)
+>>> r["yaw_rate_rad_s"] > 0  # head to the left: turning left
+True
 >>> sorted(r)[:3]
 ['cycles', 'direction', 'dt_s']
 
-* :func:`simulate` runs one case; ``trajectory=True`` adds its trajectory as NumPy arrays.
+* :func:`simulate` runs one case; ``trajectory=True`` adds its trajectory as NumPy arrays,
+  ``out=`` writes it as the command line's ``--out`` CSV.
 * :func:`sweep` runs many on Rust threads with the GIL released.
 * :class:`Simulation` steps one under your own commands.
 * :mod:`tursiops.gym` registers the gymnasium environment ``tursiops/DolphinHeading-v0``.
@@ -21,106 +25,205 @@ prints, bit for bit.
 
 from __future__ import annotations
 
+import csv
 import json
 import numbers
 import os
 import sys
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from importlib.metadata import PackageNotFoundError, version as _version
+from typing import (
+    TYPE_CHECKING,
+    Any,
+    Callable,
+    Dict,
+    Iterable,
+    List,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    TypedDict,
+    Union,
+)
 
 import numpy as np
 
 from . import _native
 
+if TYPE_CHECKING:  # the keyword types, for IDEs and type checkers (PEP 692)
+    from typing_extensions import Unpack
+
+try:
+    __version__: str = _version("tursiops")
+except PackageNotFoundError:  # pragma: no cover - a source tree without metadata
+    __version__ = "0+unknown"
+
 __all__ = [
+    "Case",
+    "HeadingSummary",
+    "RunSummary",
     "Simulation",
+    "__version__",
     "check",
     "options",
     "simulate",
     "sweep",
 ]
 
-#: Keyword name -> (flag, takes a value, help), from the command line's own parser.
-_OPTIONS: Dict[str, tuple] = {
-    name.replace("-", "_"): (name, takes_value, help_)
-    for name, takes_value, help_ in _native.options()
-}
+PathArg = Union[str, "os.PathLike[str]"]
+
+
+class Case(TypedDict, total=False):
+    """The keyword arguments of one simulation (every one optional; see :func:`options`
+    for each one's help)."""
+
+    robot: PathArg
+    model: PathArg
+    gait: PathArg
+    pattern: str
+    direction: str
+    freq: float
+    head_deg: float
+    caudal_freq: float
+    caudal_amp_deg: float
+    caudal_bias_deg: float
+    flap_amp_deg: float
+    swing_amp_deg: float
+    posture_deg: float
+    outer_ratio: float
+    phase_deg: float
+    ramp: float
+    duration: float
+    dt: float
+    integrator: str
+    rtol: float
+    atol: float
+    six_dof: bool
+    no_munk: bool
+    tank: Union[str, Tuple[float, float, float]]
+    initial_twist: Sequence[float]
+    heading_deg: float
+    control_rate: float
+    record: Sequence[str]
+
+
+class RunSummary(TypedDict):
+    """What an open-loop run reports: the fields of ``tursiops simulate --json``."""
+
+    pattern: str
+    direction: str
+    model: str
+    integrator: str
+    pectoral_frequency_hz: float
+    head_offset_deg: float
+    yaw_rate_rad_s: float
+    radius_m: Optional[float]
+    radius_bl: Optional[float]
+    speed_m_s: float
+    surge_m_s: float
+    settled: bool
+    transient_s: float
+    cycles: int
+    period_s: float
+    duration_s: float
+    dt_s: float
+    kinetic_energy_start_j: float
+    kinetic_energy_end_j: float
+
+
+class HeadingSummary(TypedDict):
+    """What a run under the heading controller (``heading_deg=``) reports."""
+
+    model: str
+    integrator: str
+    pectoral_frequency_hz: float
+    speed_m_s: float
+    surge_m_s: float
+    duration_s: float
+    dt_s: float
+    kinetic_energy_start_j: float
+    kinetic_energy_end_j: float
+    heading_target_deg: float
+    heading_error_deg: float
+    settling_time_s: Optional[float]
+    overshoot_deg: float
+    clipped_commands: int
+    control_rate_hz: float
+
+
+#: Keyword -> its help, from the library's own table.
+_KEYWORDS: Dict[str, str] = dict(_native.keywords())
 
 
 def options() -> Dict[str, str]:
     """The keyword arguments every function here takes, with their help."""
-    return {k: v[2] for k, v in _OPTIONS.items()}
-
-
-def _value(key: str, value: Any) -> str:
-    """One keyword's value as the command line would have it typed."""
-    if isinstance(value, bool):
-        raise TypeError(f"{key}: expected a value, got {value!r}")
-    if isinstance(value, numbers.Integral):
-        return str(int(value))
-    if isinstance(value, numbers.Real):
-        # repr() is the shortest text that reads back as the same float.
-        return repr(float(value))
-    if isinstance(value, (str, os.PathLike)):
-        return os.fspath(value)
-    if isinstance(value, (list, tuple, np.ndarray)):
-        items = list(value)
-        if not items:
-            raise ValueError(f"{key}: an empty list")
-        return ",".join(_value(key, v) for v in items)
-    raise TypeError(f"{key}: cannot pass a {type(value).__name__} ({value!r})")
-
-
-def _argv(kwargs: Mapping[str, Any], caller: str = "simulate") -> List[str]:
-    """Keyword arguments as the arguments of ``tursiops simulate``."""
-    argv: List[str] = []
-    for key, value in kwargs.items():
-        if key not in _OPTIONS:
-            raise TypeError(f"{caller}() got an unexpected keyword argument {key!r}")
-        flag, takes_value, _ = _OPTIONS[key]
-        if value is None:
-            continue
-        if not takes_value:
-            if not isinstance(value, (bool, np.bool_)):
-                raise TypeError(f"{key}: a switch takes True or False, got {value!r}")
-            if value:
-                argv.append(f"--{flag}")
-            continue
-        # `--flag=value`: a negative number is never taken for a flag.
-        argv.append(f"--{flag}={_value(key, value)}")
-    return argv
+    return dict(_KEYWORDS)
 
 
 def _columns(raw: Mapping[str, bytes]) -> Dict[str, np.ndarray]:
     return {k: np.frombuffer(v, dtype="<f8") for k, v in raw.items()}
 
 
-def check(**kwargs: Any) -> None:
+def check(**case: "Unpack[Case]") -> None:
     """Checks a case as :func:`simulate` would, without running it.
 
     Raises:
-        ValueError: with the command line's message.
+        ValueError: a refused value, naming its keyword.
+        TypeError: an unknown keyword or a value of the wrong type.
     """
-    _native.check(_argv(kwargs, "check"))
+    _native.check(**case)
 
 
-def simulate(*, trajectory: bool = False, **kwargs: Any) -> Dict[str, Any]:
-    """Runs one case; the record of ``tursiops simulate --json``.
+def _write_csv(path: PathArg, columns: Mapping[str, np.ndarray], record: Mapping[str, Any]) -> None:
+    """The trajectory's columns as a CSV (the command line's ``--out`` columns, with the
+    ``# period_s=`` comment ``tursiops analyze`` reads), written to a temporary file
+    beside ``path`` and renamed into place."""
+    target = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(target))
+    tmp = os.path.join(folder, f".{os.path.basename(target)}.{os.getpid()}.tursiops-partial")
+    names = list(columns)
+    try:
+        with open(tmp, "x", newline="") as f:
+            if "period_s" in record:
+                f.write(f"# period_s={record['period_s']!r}\n")
+            w = csv.writer(f)
+            w.writerow(names)
+            for row in zip(*(columns[n] for n in names)):
+                w.writerow([repr(float(v)) for v in row])
+        os.replace(tmp, target)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
 
-    Keyword arguments are the options of ``tursiops simulate`` (see :func:`options`):
-    ``pattern``, ``freq``, ``head_deg``, ``duration``, ``dt``, ``model``, ``robot``,
-    ``integrator``, ``heading_deg`` and the rest. With ``trajectory=True`` the record
-    gains ``"trajectory"``: the trajectory's columns (the ``simulate --out`` CSV's, plus
-    those ``record=["attitude", "joints", "forces"]`` asks for) as NumPy arrays.
+
+def simulate(
+    *, trajectory: bool = False, out: Optional[PathArg] = None, **case: "Unpack[Case]"
+) -> Dict[str, Any]:
+    """Runs one case; its :class:`RunSummary` (or :class:`HeadingSummary` with
+    ``heading_deg``), the record ``tursiops simulate --json`` prints.
+
+    Args:
+        trajectory: add ``"trajectory"``: the trajectory's columns (the ``simulate --out``
+            CSV's, plus those ``record=["attitude", "joints", "forces"]`` asks for) as
+            NumPy arrays.
+        out: also write those columns to this CSV file.
+        **case: the simulation's settings (:class:`Case`).
 
     Raises:
-        ValueError: refused input, with the command line's one-line message.
+        ValueError: a refused value, naming its keyword.
         RuntimeError: the run failed (it diverged; the message says when and what).
         TypeError: an unknown keyword or a value of the wrong type.
     """
-    text, raw = _native.simulate(_argv(kwargs), bool(trajectory))
-    record = json.loads(text)
+    want = bool(trajectory) or out is not None
+    text, raw = _native.simulate(want, **case)
+    record: Dict[str, Any] = json.loads(text)
     if raw is not None:
-        record["trajectory"] = _columns(raw)
+        columns = _columns(raw)
+        if out is not None:
+            _write_csv(out, columns, record)
+        if trajectory:
+            record["trajectory"] = columns
     return record
 
 
@@ -154,7 +257,7 @@ def _progress(progress: ProgressArg, label: str) -> Optional[Callable[[int, int]
 
 
 def sweep(
-    cases: Iterable[Mapping[str, Any]],
+    cases: Iterable["Case"],
     threads: Optional[int] = None,
     progress: ProgressArg = False,
 ) -> List[Dict[str, Any]]:
@@ -174,18 +277,22 @@ def sweep(
     Raises:
         ValueError: a refused case, named by its index, before any case runs.
     """
-    argvs = [_argv(c, "sweep") for c in cases]
-    if not argvs:
+    dicts = []
+    for i, c in enumerate(cases):
+        if not isinstance(c, Mapping):
+            raise TypeError(f"case {i}: expected a dict of keyword arguments, got {c!r}")
+        dicts.append(dict(c))
+    if not dicts:
         return []
-    rows = _native.sweep(argvs, _threads(threads, len(argvs)), _progress(progress, "sweep"))
+    rows = _native.sweep(dicts, _threads(threads, len(dicts)), _progress(progress, "sweep"))
     return [json.loads(r) for r in rows]
 
 
 class Simulation:
     """A simulation stepped one control interval at a time under your commands.
 
-    Takes :func:`simulate`'s keyword arguments (``control_rate`` sets the interval, 50 Hz
-    by default; ``heading_deg`` is refused: the commands are yours).
+    Takes :func:`simulate`'s keyword arguments (:class:`Case`; ``control_rate`` sets the
+    interval, 50 Hz by default; ``heading_deg`` is refused: the commands are yours).
 
     >>> import tursiops
     >>> sim = tursiops.Simulation(pattern="straight", duration=10, control_rate=10)
@@ -196,8 +303,8 @@ class Simulation:
     True
     """
 
-    def __init__(self, **kwargs: Any) -> None:
-        self._native = _native.Simulation(_argv(kwargs, "Simulation"))
+    def __init__(self, **case: "Unpack[Case]") -> None:
+        self._native = _native.Simulation(**case)
 
     @property
     def time_s(self) -> float:

@@ -23,14 +23,14 @@ import json
 import sys
 from typing import Any, Dict, Iterable, List, Mapping, Optional
 
-from . import _argv, _native, _progress
+from . import _native, _progress
 
 __all__ = ["sweep"]
 
 
-def _run(argvs: List[List[str]]) -> List[str]:
+def _run(cases: List[Dict[str, Any]]) -> List[str]:
     """A Ray task's work: its cases' JSON rows, as the local sweep makes them."""
-    return _native.sweep(argvs, 1, None)
+    return _native.sweep(cases, 1, None)
 
 
 def sweep(
@@ -60,12 +60,12 @@ def sweep(
     """
     import ray
 
-    argvs = [_argv(c, "sweep") for c in cases]
-    for i, argv in enumerate(argvs):
+    argvs = [dict(c) for c in cases]
+    for i, case in enumerate(argvs):
         try:
-            _native.check(argv)
-        except ValueError as e:
-            raise ValueError(f"case {i}: {e}") from None
+            _native.check(**case)
+        except (ValueError, TypeError) as e:
+            raise type(e)(f"case {i}: {e}") from None
     if isinstance(cases_per_task, bool) or not isinstance(cases_per_task, int) or cases_per_task < 1:
         raise ValueError(f"cases_per_task {cases_per_task!r}: must be a whole number of at least 1")
     report = _progress(progress, "distributed sweep")

@@ -54,7 +54,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from . import _argv, _native, _threads
+from . import _native, _threads
 
 __all__ = ["DolphinHeadingEnv", "DolphinHeadingVectorEnv", "ENV_ID"]
 
@@ -83,7 +83,7 @@ def _case(
     step_s: float,
     initial_surge_m_s: float,
     simulate_kwargs: Dict[str, Any],
-) -> List[str]:
+) -> Dict[str, Any]:
     for name, value in (("episode_s", episode_s), ("step_s", step_s)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
             raise ValueError(f"{name} {value!r}: must be a finite positive number")
@@ -97,7 +97,7 @@ def _case(
         control_rate=1.0 / float(step_s),
         initial_twist=(float(initial_surge_m_s), 0.0, 0.0, 0.0, 0.0, 0.0),
     )
-    return _argv(kwargs, "DolphinHeading-v0")
+    return kwargs
 
 
 def _target(rng: np.random.Generator, options: Optional[Dict[str, Any]]) -> float:
@@ -137,8 +137,8 @@ class DolphinHeadingEnv(gymnasium.Env):
     ) -> None:
         super().__init__()
         self.observation_space, self.action_space = _spaces()
-        argv = _case(episode_s, step_s, initial_surge_m_s, simulate_kwargs)
-        self._tasks = _native.HeadingTasks(argv, 1, 1, math.radians(fin_max_deg))
+        case = _case(episode_s, step_s, initial_surge_m_s, simulate_kwargs)
+        self._tasks = _native.HeadingTasks(1, 1, math.radians(fin_max_deg), **case)
         self._target = 0.0
 
     def _obs(self, flat: Sequence[float]) -> np.ndarray:
@@ -190,9 +190,9 @@ class DolphinHeadingVectorEnv(VectorEnv):
         self.single_observation_space, self.single_action_space = _spaces()
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
-        argv = _case(episode_s, step_s, initial_surge_m_s, simulate_kwargs)
+        case = _case(episode_s, step_s, initial_surge_m_s, simulate_kwargs)
         self._tasks = _native.HeadingTasks(
-            argv, num_envs, _threads(threads, num_envs), math.radians(fin_max_deg)
+            num_envs, _threads(threads, num_envs), math.radians(fin_max_deg), **case
         )
         self._targets = np.zeros(num_envs)
         self._autoreset = np.zeros(num_envs, dtype=bool)
