@@ -77,6 +77,12 @@ impl Simulation {
         self.with(|r| Ok(r.borrow_dependent().is_finished()))
     }
 
+    /// The commands clipped to the joints' limits so far.
+    #[getter]
+    fn clipped_commands(&self) -> PyResult<u64> {
+        self.with(|r| Ok(r.borrow_dependent().clipped().total()))
+    }
+
     /// The gait's cycle, s.
     #[getter]
     fn period_s(&self) -> PyResult<f64> {

@@ -109,6 +109,8 @@ def test_bad_settings_are_refused():
         DolphinHeadingEnv(model="no/such.toml")
     with pytest.raises(ValueError, match="num_envs"):
         DolphinHeadingVectorEnv(num_envs=0)
+    with pytest.raises(ValueError, match="'target'.*target_deg"):
+        DolphinHeadingEnv().reset(seed=0, options={"target": 90})
 
 
 def test_the_vector_env_steps_the_same_robots_as_single_envs():

@@ -86,3 +86,13 @@ def test_bad_use_raises():
         tursiops.Simulation(control_rate=0)
     with pytest.raises(ValueError, match="^duration=-2: must be a finite positive number"):
         tursiops.Simulation(duration=-2)
+
+
+def test_clipped_commands_are_counted_and_reset():
+    sim = tursiops.Simulation(duration=2, control_rate=10)
+    assert sim.clipped_commands == 0
+    sim.command("head_yaw", 2.0)  # beyond the head's 40 deg limit
+    sim.step()
+    assert sim.clipped_commands >= 1
+    sim.reset()
+    assert sim.clipped_commands == 0

@@ -322,6 +322,11 @@ class Simulation:
         return self._native.period_s
 
     @property
+    def clipped_commands(self) -> int:
+        """The commands clipped to the joints' limits so far (since the last reset)."""
+        return self._native.clipped_commands
+
+    @property
     def joint_names(self) -> List[str]:
         """The robot's joints, in order."""
         return self._native.joint_names

@@ -101,6 +101,9 @@ def _case(
 
 
 def _target(rng: np.random.Generator, options: Optional[Dict[str, Any]]) -> float:
+    unknown = sorted(set(options or {}) - {"target_deg"})
+    if unknown:
+        raise ValueError(f"reset options {unknown}: the only option is 'target_deg'")
     if options and "target_deg" in options:
         deg = float(options["target_deg"])
         if not math.isfinite(deg):
