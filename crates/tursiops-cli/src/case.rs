@@ -194,6 +194,16 @@ impl std::ops::DerefMut for Case {
     }
 }
 
+/// The one case of a command that runs one: `--freq` and `--head-deg` with one value each.
+pub fn single(lists: &Lists) -> anyhow::Result<(f64, f64)> {
+    if lists.freq_hz.len() > 1 || lists.head_deg.len() > 1 {
+        bail!(
+            "simulate runs one case; use `tursiops sweep` for a comma list of --freq or --head-deg"
+        );
+    }
+    Ok((lists.freq_hz[0], lists.head_deg[0]))
+}
+
 /// The swept values of `--freq` and `--head-deg` (one value each for a single run).
 pub struct Lists {
     pub freq_hz: Vec<f64>,

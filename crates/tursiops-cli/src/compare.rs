@@ -10,8 +10,8 @@ use tursiops::Explanation;
 use tursiops::hydro::FinFlow;
 
 use crate::args::CompareArgs;
+use crate::case::single;
 use crate::case::{Case, case, load_model_spec};
-use crate::commands::single;
 use crate::output::RunRecord;
 use crate::sweep::{stream, worker_count};
 

@@ -9,8 +9,9 @@ use tursiops::spec::{HEADING_BAND_DEG as BAND_DEG, HeadingSummary};
 use tursiops::{Pattern, Simulation};
 
 use crate::args::{OutArgs, TrackArgs};
+use crate::case::single;
 use crate::case::{Case, case, positive};
-use crate::commands::{csv_sink, single};
+use crate::csv::csv_sink;
 use crate::output::check_output;
 
 /// `--record` names columns of the `--out` file: refused without one.
@@ -141,7 +142,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         Ok(())
     };
     let (run_time_s, clipped, trajectory) = match &a.output.out {
-        Some(out) => crate::commands::streamed(out, &inputs, |w| {
+        Some(out) => crate::csv::streamed(out, &inputs, |w| {
             let mut run = sim.start()?;
             run.stream(csv_sink(w, &case, run.period_s(), &meta, a.output.record.0))?;
             follow(&mut run)?;

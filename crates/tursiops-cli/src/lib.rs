@@ -19,16 +19,21 @@ macro_rules! outln {
 
 mod analyze;
 mod args;
+mod bench;
 mod calibrate;
 mod case;
 mod commands;
 mod compare;
 mod control;
+mod csv;
 mod forces;
 #[cfg(test)]
 mod fuzz;
 mod output;
 mod plot;
+mod robot;
+mod simulate;
+mod stability;
 mod sweep;
 mod validate;
 mod values;
