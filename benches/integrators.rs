@@ -1,5 +1,5 @@
-//! One step per integrator on the full dolphin, and a 60 s simulation per integrator
-//! (issue #7). The standard case: Pattern IV, pectoral 1 Hz, head 30 deg, dt 1 ms.
+//! One step per integrator on the full dolphin, and a 60 s simulation per integrator.
+//! The standard case: Pattern IV, pectoral 1 Hz, head 30 deg, dt 1 ms.
 
 use std::hint::black_box;
 

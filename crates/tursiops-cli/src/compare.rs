@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use tursiops::Explanation;
-use tursiops::hydro::FinFlow;
+use tursiops::hydro::validity::FinFlow;
 
 use crate::args::CompareArgs;
 use crate::case::single;

@@ -38,7 +38,7 @@
 use tursiops_fastmath::pow_three_fifths;
 use tursiops_robot::{Robot, Vec3};
 
-use crate::model::{ForceInput, ForceModel, Wrench};
+use crate::force_model::{ForceInput, ForceModel, Wrench};
 use crate::quasi_steady::drag_coefficient;
 
 /// Coefficients of the hull's manoeuvring forces (see the module documentation).

@@ -3,7 +3,7 @@
 
 use tursiops_robot::Vec3;
 
-use crate::model::{ForceInput, ForceModel, Wrench};
+use crate::force_model::{ForceInput, ForceModel, Wrench};
 
 /// Weight at the centre of mass and buoyancy at the centre of buoyancy, both vertical in
 /// the world frame and expressed in the body frame: `F_G = R^T (0, 0, -m g)`,

@@ -21,33 +21,29 @@
 //! ```
 
 mod error;
-mod hull;
-mod hydrostatics;
-mod lighthill;
-mod model;
-mod munk;
-mod quasi_steady;
-mod resistive;
+mod force_model;
+pub mod hull;
+pub mod hydrostatics;
+pub mod lighthill;
+pub mod munk;
+pub mod quasi_steady;
+pub mod resistive;
 mod spec;
-mod unsteady_foil;
+pub mod unsteady_foil;
 pub mod validity;
 
+// The trait, the state it reads and the composition of models, the model files, and the
+// main type of each theory; each theory's details stay in its module.
 pub use error::HydroError;
+pub use force_model::{BodyState, Composite, ForceInput, ForceModel, Part, Wrench};
 pub use hull::HullForces;
 pub use hydrostatics::Hydrostatics;
-pub use lighthill::{
-    Lighthill, VirtualMass, plate_added_mass_coefficient, plate_added_mass_kg, trailing_edge_force,
-};
-pub use model::{BodyState, Composite, ForceInput, ForceModel, Part, Wrench};
+pub use lighthill::Lighthill;
 pub use munk::MunkRelief;
-pub use quasi_steady::{
-    DragInflow, HeadVelocity, LiftInflow, LiftLaw, PreparedConstants, PressureLaw, QuasiSteady,
-    WagnerTime, drag_coefficient, wagner_factor,
-};
+pub use quasi_steady::QuasiSteady;
 pub use resistive::Resistive;
 pub use spec::{ComponentSpec, ModelSpec};
-pub use unsteady_foil::{UnsteadyFoil, Wake, theodorsen};
-pub use validity::{FinFlow, FlowConditions};
+pub use unsteady_foil::UnsteadyFoil;
 
 /// The paper's quasi-steady model file, compiled in (`models/paper-quasi-steady.toml`).
 pub const PAPER_MODEL: &str = include_str!("../../../models/paper-quasi-steady.toml");

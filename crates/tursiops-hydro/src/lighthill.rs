@@ -35,7 +35,7 @@
 
 use tursiops_robot::{Surface, SurfaceRole, Vec3};
 
-use crate::model::{FinMotion, ForceInput, ForceModel, Wrench};
+use crate::force_model::{FinMotion, ForceInput, ForceModel, Wrench};
 use crate::validity::{FlowConditions, SLENDER_MAX_ASPECT_RATIO, shown};
 
 /// Which virtual mass per unit length the trailing edge sheds.
@@ -121,7 +121,7 @@ pub fn plate_added_mass_coefficient(ratio: f64) -> f64 {
 /// degenerate plate.
 ///
 /// ```
-/// use tursiops_hydro::plate_added_mass_kg;
+/// use tursiops_hydro::lighthill::plate_added_mass_kg;
 /// // A pectoral fin of 0.1 m chord and 0.2 m span in water: C_A(2) = 0.757.
 /// let m = plate_added_mass_kg(0.1, 0.2, 1000.0);
 /// assert!((m - 0.757 * 1000.0 * std::f64::consts::PI * 0.01 * 0.2 / 4.0).abs() < 1e-12);

@@ -8,7 +8,7 @@
 
 use tursiops_robot::Vec3;
 
-use crate::model::{ForceInput, ForceModel, Wrench};
+use crate::force_model::{ForceInput, ForceModel, Wrench};
 
 /// Cancels a fraction of the potential-flow Munk moment.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 use tursiops_fastmath::{exp_non_positive, pow_three_fifths};
 use tursiops_robot::{ElementKinematics, Robot, Side, Surface, SurfaceRole, Vec3};
 
-use crate::model::{BodyState, FinMotion, ForceInput, ForceModel, Wrench};
+use crate::force_model::{BodyState, FinMotion, ForceInput, ForceModel, Wrench};
 
 /// How a fin's pressure force depends on its angle of attack.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -154,7 +154,7 @@ pub struct QuasiSteady {
     /// with it; Sane and Dickinson, J. Exp. Biol. 205, 2002, eq. 5): the apparent-mass
     /// normal force `-m_a dw/dt` at the centroid and couples, with `m_a` the added mass of
     /// a rectangular plate accelerating normal to itself, `C_A rho pi a^2 b / 4`
-    /// ([`crate::plate_added_mass_coefficient`], DNV-RP-C205 Table A-2). Off by default.
+    /// ([`crate::lighthill::plate_added_mass_coefficient`], DNV-RP-C205 Table A-2). Off by default.
     pub fin_added_mass: bool,
     /// The head's and body's drag of eqs. 27-32 (true, the paper); false when a hull
     /// component owns the hull's forces.
@@ -192,7 +192,7 @@ struct ElementConstants {
     /// `1 / (pi AR)` (induced drag).
     inv_pi_ar: f64,
     /// Half the chord, m, the span `S / c`, m, and the plate's added mass normal to
-    /// itself, kg ([`crate::plate_added_mass_kg`]).
+    /// itself, kg ([`crate::lighthill::plate_added_mass_kg`]).
     half_chord: f64,
     span: f64,
     added_mass: f64,
@@ -211,7 +211,7 @@ impl ElementConstants {
             inv_pi_ar: 1.0 / (std::f64::consts::PI * ar),
             half_chord: 0.5 * chord,
             span: area / chord,
-            added_mass: crate::plate_added_mass_kg(chord, area / chord, rho),
+            added_mass: crate::lighthill::plate_added_mass_kg(chord, area / chord, rho),
         }
     }
 }
@@ -287,7 +287,7 @@ impl Default for QuasiSteady {
 /// (the force tends to zero while `C_D` diverges).
 ///
 /// ```
-/// use tursiops_hydro::drag_coefficient;
+/// use tursiops_hydro::quasi_steady::drag_coefficient;
 /// // The caudal fin: S = 0.0184 m^2, l = 0.085 m, in water at 1 m/s.
 /// let k = drag_coefficient(1000.0, 0.0184, 0.085, 1.0e-6, 1.0);
 /// let re: f64 = 0.085 * 1.0 / 1.0e-6;

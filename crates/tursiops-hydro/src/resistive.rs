@@ -22,7 +22,7 @@
 
 use tursiops_robot::{SurfaceRole, Vec3};
 
-use crate::model::{ForceInput, ForceModel, Wrench};
+use crate::force_model::{ForceInput, ForceModel, Wrench};
 
 /// Coefficients of the resistive model.
 #[derive(Clone, Debug, PartialEq)]

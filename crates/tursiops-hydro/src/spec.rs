@@ -19,10 +19,10 @@ use serde::Deserialize;
 use tursiops_robot::Vec3;
 
 use crate::error::HydroError;
+use crate::force_model::{Composite, Part};
 use crate::hull::HullForces;
 use crate::hydrostatics::Hydrostatics;
 use crate::lighthill::{Lighthill, VirtualMass};
-use crate::model::{Composite, Part};
 use crate::quasi_steady::{
     DragInflow, HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime,
 };

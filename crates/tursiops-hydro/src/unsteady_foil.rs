@@ -40,7 +40,7 @@
 
 use tursiops_robot::{Robot, Side, Surface, SurfaceRole};
 
-use crate::model::{FinMotion, ForceInput, ForceModel, Wrench};
+use crate::force_model::{FinMotion, ForceInput, ForceModel, Wrench};
 use crate::validity::{FlowConditions, shown};
 
 /// Which wake the circulatory force sees.

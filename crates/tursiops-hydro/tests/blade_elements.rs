@@ -7,7 +7,8 @@
 
 use std::path::Path;
 
-use tursiops_hydro::{BodyState, DragInflow, ForceInput, ForceModel, ModelSpec, QuasiSteady};
+use tursiops_hydro::quasi_steady::DragInflow;
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady};
 mod support;
 
 use support::{component, dolphin_at_rest};

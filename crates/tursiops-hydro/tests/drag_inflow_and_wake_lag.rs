@@ -6,9 +6,9 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
-use tursiops_hydro::{
-    BodyState, DragInflow, ForceModel, QuasiSteady, WagnerTime, drag_coefficient, theodorsen,
-};
+use tursiops_hydro::quasi_steady::{DragInflow, WagnerTime, drag_coefficient};
+use tursiops_hydro::unsteady_foil::theodorsen;
+use tursiops_hydro::{BodyState, ForceModel, QuasiSteady};
 mod support;
 
 use support::dolphin_at_rest;

@@ -4,10 +4,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
 
-use tursiops_hydro::{
-    BodyState, ForceInput, ForceModel, QuasiSteady, Wrench, plate_added_mass_coefficient,
-    plate_added_mass_kg,
-};
+use tursiops_hydro::lighthill::{plate_added_mass_coefficient, plate_added_mass_kg};
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, QuasiSteady, Wrench};
 mod support;
 
 use support::dolphin_at_rest;

@@ -7,7 +7,8 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
-use tursiops_hydro::{BodyState, ForceInput, ForceModel, HullForces, Wrench, drag_coefficient};
+use tursiops_hydro::quasi_steady::drag_coefficient;
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, HullForces, Wrench};
 use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
 
 const RHO: f64 = 1000.0;

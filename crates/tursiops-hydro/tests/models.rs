@@ -8,9 +8,9 @@ use std::path::Path;
 
 use nalgebra::UnitQuaternion;
 use proptest::prelude::*;
-use tursiops_hydro::{
-    BodyState, ForceInput, ForceModel, LiftLaw, ModelSpec, QuasiSteady, Wrench, trailing_edge_force,
-};
+use tursiops_hydro::lighthill::trailing_edge_force;
+use tursiops_hydro::quasi_steady::LiftLaw;
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady, Wrench};
 use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
 
 fn model_files() -> Vec<(String, ModelSpec)> {

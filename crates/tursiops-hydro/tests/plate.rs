@@ -6,7 +6,8 @@
 
 use std::sync::OnceLock;
 
-use tursiops_hydro::{BodyState, ForceInput, ForceModel, LiftLaw, QuasiSteady};
+use tursiops_hydro::quasi_steady::LiftLaw;
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, QuasiSteady};
 use tursiops_robot::{Kinematics, Robot, Vec3};
 
 const RHO: f64 = 1000.0;

@@ -5,10 +5,8 @@
 use std::path::Path;
 
 use nalgebra::UnitQuaternion;
-use tursiops_hydro::{
-    BodyState, ForceInput, ForceModel, LiftLaw, ModelSpec, QuasiSteady, Wrench, drag_coefficient,
-    wagner_factor,
-};
+use tursiops_hydro::quasi_steady::{LiftLaw, drag_coefficient, wagner_factor};
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady, Wrench};
 use tursiops_robot::{DOLPHIN_HYDRO, DOLPHIN_URDF, JointMotion, Kinematics, Robot, Vec3};
 
 fn setup() -> (Robot, Kinematics) {
@@ -274,7 +272,7 @@ fn assert_close(a: &Wrench, b: &Wrench) {
 /// uses the constants (drag scale, induced drag, lift laws, Wagner time).
 #[test]
 fn a_prepared_model_gives_the_unprepared_wrench() {
-    use tursiops_hydro::{LiftLaw, WagnerTime};
+    use tursiops_hydro::quasi_steady::{LiftLaw, WagnerTime};
     let robot = Robot::dolphin().unwrap();
     let (k, body) = moving_fins(&robot);
     for (lift_law, wagner_time) in [

@@ -6,7 +6,8 @@
 
 use std::f64::consts::{PI, TAU};
 
-use tursiops_hydro::{BodyState, ForceInput, ForceModel, UnsteadyFoil, theodorsen};
+use tursiops_hydro::unsteady_foil::theodorsen;
+use tursiops_hydro::{BodyState, ForceInput, ForceModel, UnsteadyFoil};
 use tursiops_robot::{ElementKinematics, Kinematics, Robot, SurfaceRole, Vec3};
 
 const RHO: f64 = 1000.0;
