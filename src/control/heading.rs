@@ -7,7 +7,7 @@ use super::{Commands, ControlInput, Controller, JointCommand, angle_difference};
 
 /// The gains of a [`HeadingController`]. The defaults were tuned on the dolphin under the
 /// default model, swimming straight from rest: changes of 20-175 deg settle within 3 deg
-/// in 18-31 s, overshooting by at most 11.4 deg (README, "Closed-loop control");
+/// in 18-31 s, overshooting by at most 11.4 deg (docs/GUIDE.md, "Closed-loop control");
 /// `tests/control.rs` checks headings all round.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeadingGains {

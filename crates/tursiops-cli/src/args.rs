@@ -345,7 +345,7 @@ pub struct SetupArgs {
 pub struct GaitArgs {
     #[command(flatten)]
     pub setup: SetupArgs,
-    /// Gait file (TOML, see the README); flags given on the command line override it.
+    /// Gait file (TOML, see docs/GUIDE.md); flags given on the command line override it.
     #[arg(long, value_name = "FILE")]
     pub gait: Option<PathBuf>,
     /// Turning pattern: straight, I, II, III or IV (default straight).

@@ -13,8 +13,8 @@ calling machine before anything is sent.
     rows = tursiops.distributed.sweep(cases, address="auto")  # the cluster this node is in
 
 The cluster's nodes need the same ``tursiops`` installed (the same wheel), which is what
-makes their results those of the local run. See the README's Python section for Slurm
-and Kubernetes (KubeRay).
+makes their results those of the local run. See docs/CLUSTER.md for Slurm and
+Kubernetes (KubeRay).
 """
 
 from __future__ import annotations
