@@ -333,9 +333,16 @@ pub fn spec_of(
             continue;
         }
         match *field {
-            Field::Robot => spec.robot = Some(path(&key, &v)?),
+            Field::Robot => {
+                spec.robot = match v.extract::<PyRef<'_, crate::objects::Robot>>() {
+                    Ok(r) => r.source.clone(),
+                    Err(_) => Some(path(&key, &v)?),
+                };
+            }
             Field::Model => {
-                spec.model = if v.is_instance_of::<PyString>() {
+                spec.model = if let Ok(m) = v.extract::<PyRef<'_, crate::objects::Model>>() {
+                    m.source.clone()
+                } else if v.is_instance_of::<PyString>() {
                     ModelSource::from_name(&text(&key, &v)?)
                 } else {
                     ModelSource::File(path(&key, &v)?)

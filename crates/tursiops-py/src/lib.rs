@@ -12,6 +12,7 @@ use tursiops::spec::{LoadedSpec, Summary};
 
 mod heading;
 mod kwargs;
+mod objects;
 mod stepping;
 
 /// The spec of `kwargs`, loaded (files read, every value checked), and its recorded
@@ -205,6 +206,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_class::<stepping::Simulation>()?;
+    m.add_class::<objects::Robot>()?;
+    m.add_class::<objects::Model>()?;
+    m.add_class::<objects::Gait>()?;
     m.add_class::<heading::HeadingTasks>()?;
     Ok(())
 }

@@ -128,3 +128,24 @@ def test_the_docstring_examples_hold():
 
     failed, tried = doctest.testmod(tursiops)
     assert tried >= 6 and failed == 0
+
+
+def test_robot_model_and_gait_objects_load_inspect_and_drive_a_run(cli_json, tmp_path):
+    robot = tursiops.Robot()
+    assert robot.source is None and robot.mass_kg == pytest.approx(cli_json("robot", "--json")["mass_kg"])
+    assert "head_yaw" in [name for name, _ in robot.joints]
+    fish = tursiops.Robot("robots/fish.hydro.toml")
+    assert fish.name != robot.name
+    hull = tursiops.Model("models/hull.toml")
+    assert hull.source is not None and hull.name
+    assert "quasi-steady" in tursiops.Model().components
+    assert tursiops.Model("none").components == []
+    by_object = tursiops.simulate(model=hull, pattern="II", freq=2, duration=40)
+    by_path = tursiops.simulate(model="models/hull.toml", pattern="II", freq=2, duration=40)
+    assert by_object == by_path
+    g = tursiops.Gait(pattern="IV", head_deg=30, freq=1.5)
+    assert g.pattern == "IV" and g.settings()["pectoral_frequency_hz"] == 1.5
+    with pytest.raises(ValueError, match="no/such.hydro.toml"):
+        tursiops.Robot("no/such.hydro.toml")
+    with pytest.raises(ValueError, match="beyond the joint limit"):
+        tursiops.Gait(pattern="III", head_deg=1000)

@@ -19,8 +19,17 @@ True
   ``out=`` writes it as the command line's ``--out`` CSV.
 * :func:`sweep` runs many on Rust threads with the GIL released.
 * :class:`Simulation` steps one under your own commands.
+* :class:`Robot`, :class:`Model` and :class:`Gait` load a robot, a force model and a gait
+  for you to inspect (and to pass as ``robot=`` and ``model=``).
 * :mod:`tursiops.gym` registers the gymnasium environment ``tursiops/DolphinHeading-v0``.
 * :mod:`tursiops.distributed` runs a sweep as Ray tasks, on one machine or a cluster.
+
+>>> tursiops.Robot().mass_kg > 14
+True
+>>> tursiops.Model().components[0]
+'quasi-steady'
+>>> tursiops.Gait(pattern="III", head_deg=20).settings()["head_offset_deg"]
+20.0
 """
 
 from __future__ import annotations
@@ -49,6 +58,7 @@ from typing import (
 import numpy as np
 
 from . import _native
+from ._native import Gait, Model, Robot
 
 if TYPE_CHECKING:  # the keyword types, for IDEs and type checkers (PEP 692)
     from typing_extensions import Unpack
@@ -60,6 +70,9 @@ except PackageNotFoundError:  # pragma: no cover - a source tree without metadat
 
 __all__ = [
     "Case",
+    "Gait",
+    "Model",
+    "Robot",
     "HeadingSummary",
     "RunSummary",
     "Simulation",
@@ -77,8 +90,8 @@ class Case(TypedDict, total=False):
     """The keyword arguments of one simulation (every one optional; see :func:`options`
     for each one's help)."""
 
-    robot: PathArg
-    model: PathArg
+    robot: Union[PathArg, Robot]
+    model: Union[PathArg, Model]
     gait: PathArg
     pattern: str
     direction: str
