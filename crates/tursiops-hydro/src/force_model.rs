@@ -306,7 +306,7 @@ impl ForceModel for () {
 /// else behind the trait object.
 pub enum Part {
     /// The paper's quasi-steady model.
-    QuasiSteady(crate::QuasiSteady),
+    QuasiSteady(crate::quasi_steady::PreparedQuasiSteady),
     /// Taylor's resistive theory.
     Resistive(crate::Resistive),
     /// Weight and buoyancy.

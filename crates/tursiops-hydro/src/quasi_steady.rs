@@ -170,10 +170,6 @@ pub struct QuasiSteady {
     /// (`-1/2 rho C_f 2 S |V_s| V_s` along the span; default 0). With
     /// [`DragInflow::Chordwise`] the spanwise flow meets no section drag, only this.
     pub skin_friction_coefficient: f64,
-    /// The constants of the robot it was prepared for ([`QuasiSteady::prepare`]); an
-    /// evaluation uses them for that robot ([`Robot::id`]) and computes them element by
-    /// element for any other. Opaque: leave it at its default and call `prepare`.
-    pub prepared: PreparedConstants,
 }
 
 /// The constants of one drag or lift element that depend only on the robot and the fluid:
@@ -246,9 +242,9 @@ impl BluffConstants {
 }
 
 /// The constants of one robot's fins, head and body for one fluid, as
-/// [`QuasiSteady::prepare`] folds them into the model (opaque; the default is empty).
+/// [`QuasiSteady::prepared_for`] folds them into the model.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct PreparedConstants {
+struct PreparedConstants {
     /// [`Robot::id`] of the robot they belong to (`None`: not prepared).
     robot: Option<u64>,
     surfaces: Vec<ElementConstants>,
@@ -275,7 +271,6 @@ impl Default for QuasiSteady {
             head_and_body_drag: true,
             blade_elements: 1,
             skin_friction_coefficient: 0.0,
-            prepared: PreparedConstants::default(),
         }
     }
 }
@@ -346,11 +341,12 @@ impl QuasiSteady {
     /// robot are prepared for it. Evaluating another robot stays correct: the constants
     /// are used for the robot they were prepared for ([`Robot::id`]) and computed per
     /// element for any other.
-    pub fn prepare(&mut self, robot: &Robot) {
+    #[must_use]
+    pub fn prepared_for(self, robot: &Robot) -> PreparedQuasiSteady {
         let rho = robot.fluid().density_kg_m3;
         let nu = robot.fluid().kinematic_viscosity_m2_s;
         let b = robot.body();
-        self.prepared = PreparedConstants {
+        let constants = PreparedConstants {
             robot: Some(robot.id()),
             surfaces: robot
                 .surfaces()
@@ -362,6 +358,10 @@ impl QuasiSteady {
                 .map(|h| BluffConstants::new(h.area_m2, h.reynolds_length_m, rho, nu)),
             body: Some(BluffConstants::new(b.wetted_area_m2, b.length_m, rho, nu)),
         };
+        PreparedQuasiSteady {
+            model: self,
+            constants,
+        }
     }
 
     /// The drag of a bluff element of `area` and Reynolds length `l` moving at `v`
@@ -624,15 +624,16 @@ impl QuasiSteady {
     #[inline]
     fn evaluate<const SPLIT: bool>(
         &self,
+        prepared: Option<&PreparedConstants>,
         input: &ForceInput<'_>,
         sink: &mut impl FnMut(&'static str, Wrench),
     ) {
         // Decided once per evaluation, so that the whole-fin loop is compiled without the
         // strips' and the friction's branches, and their loop out of line.
         if self.blade_elements > 1 || self.skin_friction_coefficient > 0.0 {
-            self.evaluate_in_strips::<SPLIT>(input, sink);
+            self.evaluate_in_strips::<SPLIT>(prepared, input, sink);
         } else {
-            self.evaluate_fins::<SPLIT, false>(input, sink);
+            self.evaluate_fins::<SPLIT, false>(prepared, input, sink);
         }
     }
 
@@ -641,10 +642,11 @@ impl QuasiSteady {
     #[inline(never)]
     fn evaluate_in_strips<const SPLIT: bool>(
         &self,
+        prepared: Option<&PreparedConstants>,
         input: &ForceInput<'_>,
         sink: &mut impl FnMut(&'static str, Wrench),
     ) {
-        self.evaluate_fins::<SPLIT, true>(input, sink);
+        self.evaluate_fins::<SPLIT, true>(prepared, input, sink);
     }
 
     /// [`QuasiSteady::evaluate`] with the fins whole at their centroids, or (`STRIPS`) in
@@ -652,6 +654,7 @@ impl QuasiSteady {
     #[inline(always)]
     fn evaluate_fins<const SPLIT: bool, const STRIPS: bool>(
         &self,
+        prepared: Option<&PreparedConstants>,
         input: &ForceInput<'_>,
         sink: &mut impl FnMut(&'static str, Wrench),
     ) {
@@ -660,7 +663,7 @@ impl QuasiSteady {
         let nu = robot.fluid().kinematic_viscosity_m2_s;
         let body = input.body;
         // The prepared constants, when they are this robot's (one compare per evaluation).
-        let prepared = Some(&self.prepared).filter(|p| p.robot == Some(robot.id()));
+        let prepared = prepared.filter(|p| p.robot == Some(robot.id()));
         // One division per evaluation, not one per fin.
         let inv_e = if self.induced_drag_efficiency > 0.0 {
             1.0 / self.induced_drag_efficiency
@@ -815,16 +818,41 @@ fn labels(s: &Surface) -> [&'static str; 4] {
     }
 }
 
+/// A [`QuasiSteady`] model with one robot's constants folded in
+/// ([`QuasiSteady::prepared_for`]): the same forces as the model's, with fewer divisions
+/// for that robot (any other robot is evaluated element by element, as the model does).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PreparedQuasiSteady {
+    model: QuasiSteady,
+    constants: PreparedConstants,
+}
+
+impl PreparedQuasiSteady {
+    /// `model` with no robot's constants: evaluated element by element, as the model is.
+    pub(crate) fn unprepared(model: QuasiSteady) -> PreparedQuasiSteady {
+        PreparedQuasiSteady {
+            model,
+            constants: PreparedConstants::default(),
+        }
+    }
+
+    /// The model's coefficients.
+    #[must_use]
+    pub fn model(&self) -> &QuasiSteady {
+        &self.model
+    }
+}
+
 impl ForceModel for QuasiSteady {
     #[inline]
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
         let mut total = Wrench::zero();
-        self.evaluate::<false>(input, &mut |_, w| total += w);
+        self.evaluate::<false>(None, input, &mut |_, w| total += w);
         total
     }
 
     fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
-        self.evaluate::<true>(input, &mut |name, w| sink(name, w));
+        self.evaluate::<true>(None, input, &mut |name, w| sink(name, w));
     }
 
     fn name(&self) -> &str {
@@ -857,5 +885,37 @@ impl ForceModel for QuasiSteady {
                 f.note_incidence(theory, fin, note);
             }
         }
+    }
+}
+
+impl ForceModel for PreparedQuasiSteady {
+    #[inline]
+    fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
+        let mut total = Wrench::zero();
+        self.model
+            .evaluate::<false>(Some(&self.constants), input, &mut |_, w| total += w);
+        total
+    }
+
+    fn for_each_component(&self, input: &ForceInput<'_>, sink: &mut dyn FnMut(&str, Wrench)) {
+        self.model
+            .evaluate::<true>(Some(&self.constants), input, &mut |name, w| sink(name, w));
+    }
+
+    fn name(&self) -> &str {
+        self.model.name()
+    }
+
+    fn uses_accelerations(&self) -> bool {
+        self.model.uses_accelerations()
+    }
+
+    fn validity(
+        &self,
+        robot: &tursiops_robot::Robot,
+        flow: &crate::validity::FlowConditions,
+        note: &mut dyn FnMut(String),
+    ) {
+        self.model.validity(robot, flow, note);
     }
 }

@@ -24,7 +24,8 @@ use crate::hull::HullForces;
 use crate::hydrostatics::Hydrostatics;
 use crate::lighthill::{Lighthill, VirtualMass};
 use crate::quasi_steady::{
-    DragInflow, HeadVelocity, LiftInflow, LiftLaw, PressureLaw, QuasiSteady, WagnerTime,
+    DragInflow, HeadVelocity, LiftInflow, LiftLaw, PreparedQuasiSteady, PressureLaw, QuasiSteady,
+    WagnerTime,
 };
 use crate::resistive::Resistive;
 use crate::unsteady_foil::{UnsteadyFoil, Wake};
@@ -508,11 +509,11 @@ impl ModelSpec {
                             "must be between 0 and 1",
                         ));
                     }
-                    let mut model = q.to_model();
-                    if let Some(robot) = robot {
-                        model.prepare(robot);
-                    }
-                    parts.push(Part::QuasiSteady(model));
+                    let model = q.to_model();
+                    parts.push(Part::QuasiSteady(match robot {
+                        Some(robot) => model.prepared_for(robot),
+                        None => PreparedQuasiSteady::unprepared(model),
+                    }));
                 }
                 ComponentSpec::Resistive(r) => {
                     self.non_negative(
@@ -707,7 +708,6 @@ impl QuasiSteadySpec {
             head_and_body_drag: self.head_and_body_drag,
             blade_elements: self.blade_elements,
             skin_friction_coefficient: self.skin_friction_coefficient,
-            ..QuasiSteady::default()
         }
     }
 }

@@ -287,8 +287,7 @@ fn a_prepared_model_gives_the_unprepared_wrench() {
             induced_drag_efficiency: 0.8,
             ..QuasiSteady::default()
         };
-        let mut prepared = plain.clone();
-        prepared.prepare(&robot);
+        let prepared = plain.clone().prepared_for(&robot);
         assert_close(
             &eval(&plain, &robot, &k, &body),
             &eval(&prepared, &robot, &k, &body),
@@ -302,11 +301,11 @@ fn a_prepared_model_gives_the_unprepared_wrench() {
 #[test]
 fn a_model_prepared_for_another_robot_recomputes_its_constants() {
     let dolphin = Robot::dolphin().unwrap();
-    let mut prepared = QuasiSteady {
+    let prepared = QuasiSteady {
         induced_drag_efficiency: 1.0,
         ..QuasiSteady::default()
-    };
-    prepared.prepare(&dolphin);
+    }
+    .prepared_for(&dolphin);
     let plain = QuasiSteady {
         induced_drag_efficiency: 1.0,
         ..QuasiSteady::default()

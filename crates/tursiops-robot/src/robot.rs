@@ -359,7 +359,7 @@ impl Robot {
     }
 
     /// This description's identity: unique per load, the same for clones. A force model
-    /// that folds a robot's constants once (`QuasiSteady::prepare`) recognises the robot
+    /// that folds a robot's constants once (`QuasiSteady::prepared_for`) recognises the robot
     /// by it, so that nothing prepared is used for another robot.
     #[must_use]
     pub fn id(&self) -> u64 {

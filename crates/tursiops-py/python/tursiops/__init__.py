@@ -307,6 +307,10 @@ class Simulation:
     Takes :func:`simulate`'s keyword arguments (:class:`Case`; ``control_rate`` sets the
     interval, 50 Hz by default; ``heading_deg`` is refused: the commands are yours).
 
+    Properties read the run as it stands (``time_s``, ``state``, ``joints``,
+    ``clipped_commands`` ...); methods compute or copy (``forces()`` evaluates the force
+    model, ``trajectory()`` copies the columns, ``result()`` computes the metrics).
+
     >>> import tursiops
     >>> sim = tursiops.Simulation(pattern="straight", duration=10, control_rate=10)
     >>> sim.command("head_yaw", 0.3)       # rad, clipped to the joint's limits
