@@ -283,16 +283,11 @@ pub fn case_of(a: &GaitArgs, spec: SimulationSpec) -> anyhow::Result<(Case, List
         );
     }
     let base = Case { loaded };
-    // Validate every combination against the robot now, so that errors name the values.
-    // A frequency that is not a flag's came from the gait file or the model's defaults.
-    let freq_source = match &a.freq {
-        Some(_) => "--freq".to_string(),
-        None => source("pectoral_frequency_hz", None)
-            .unwrap_or_else(|| "pectoral_frequency_hz".to_string()),
-    };
+    // Validate every combination against the robot now, so that errors name the values
+    // (the files' values were checked where they were read).
     for &f in &freq_hz {
         for &h in &head_deg {
-            base.with(f, h).check(&freq_source)?;
+            base.with(f, h).check()?;
         }
     }
     Ok((base, Lists { freq_hz, head_deg }))
@@ -313,18 +308,13 @@ impl Case {
         c
     }
 
-    /// The checks of a single case before it runs: a positive pectoral frequency (named
-    /// `freq_source` in the message) for the patterns that move the fins, a fixed time
-    /// step that resolves the gait, and a gait the robot's joints can follow.
-    pub fn check(&self, freq_source: &str) -> anyhow::Result<()> {
-        let p = &self.gait.params;
-        if p.pattern.uses_fins() {
-            positive(freq_source, p.pectoral_frequency_hz)?;
-        }
-        // The library's checks before a run (the time step against the gait's fastest
-        // oscillation among them), with its keys named as the flags that set them.
+    /// The library's checks of a single case before it runs (a gait the robot's joints
+    /// can follow, its fin frequency in range, a fixed time step that resolves it), with
+    /// their keys named as the flags that set them.
+    pub fn check(&self) -> anyhow::Result<()> {
+        PatternGait::with_joints(&self.robot, self.gait.params, &self.gait.joints)
+            .map_err(flag_error)?;
         self.simulation()?.check().map_err(spec_error)?;
-        PatternGait::with_joints(&self.robot, *p, &self.gait.joints)?;
         Ok(())
     }
 
@@ -349,8 +339,12 @@ impl Case {
         control_rate_hz: f64,
         record: tursiops::Record,
     ) -> anyhow::Result<Simulation> {
-        let rate = positive("--control-rate", control_rate_hz)?;
-        Ok(self.simulation()?.control_rate_hz(rate).record(record))
+        let sim = self
+            .simulation()?
+            .control_rate_hz(control_rate_hz)
+            .record(record);
+        sim.check().map_err(spec_error)?;
+        Ok(sim)
     }
 
     pub fn simulation(&self) -> anyhow::Result<Simulation> {

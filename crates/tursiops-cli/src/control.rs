@@ -3,14 +3,14 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use tursiops::control::{HeadingGains, WaypointController, WaypointStatus};
 use tursiops::spec::{HEADING_BAND_DEG as BAND_DEG, HeadingSummary};
 use tursiops::{Pattern, Simulation};
 
 use crate::args::{OutArgs, TrackArgs};
 use crate::case::single;
-use crate::case::{Case, case, positive};
+use crate::case::{Case, case};
 use crate::csv::csv_sink;
 use crate::output::check_output;
 
@@ -31,7 +31,6 @@ fn controlled<'c>(
     control_rate_hz: f64,
 ) -> anyhow::Result<(Simulation, Vec<&'c Path>)> {
     record_needs_out(output)?;
-    positive("--control-rate", control_rate_hz)?;
     let inputs: Vec<&Path> = case.files.iter().map(|p| p.as_path()).collect();
     if let Some(out) = &output.out {
         check_output("--out", out, &inputs)?;
@@ -113,8 +112,7 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
     let (base, lists) = case(&a.gait)?;
     let (f, h) = single(&lists)?;
     let case = base.with(f, h);
-    let acceptance = positive("--acceptance-m", a.acceptance_m)?;
-    let lookahead = positive("--lookahead-m", a.lookahead_m)?;
+    let (acceptance, lookahead) = (a.acceptance_m, a.lookahead_m);
     no_pattern(&case, "track")?;
     let (sim, inputs) = controlled(&case, &a.output, a.control_rate_hz)?;
     let mut controller = WaypointController::new(
@@ -124,7 +122,15 @@ pub fn track(a: TrackArgs) -> anyhow::Result<ExitCode> {
         lookahead,
         HeadingGains::default(),
     )
-    .context("--waypoints")?
+    .map_err(|e| match e {
+        // The library's keys, named as the flags that set them.
+        tursiops::gait::GaitError::InvalidValue { key, value, reason }
+            if key == "acceptance_m" || key == "lookahead_m" =>
+        {
+            anyhow::anyhow!("--{} {value}: {reason}", key.replace('_', "-"))
+        }
+        e => anyhow::Error::new(e).context("--waypoints"),
+    })?
     .steered_by(case.heading_controller(0.0)?);
     // The course in the CSV's head, for `plot --trajectory` to draw.
     let course: Vec<String> = a

@@ -432,7 +432,7 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         // List cases were all checked by `case()` before the sweep; a file's are checked
         // here, so that a bad row gives an error row and not the end of the sweep.
         let checked = match &file_cases {
-            Some(_) => c.check("pectoral_frequency_hz"),
+            Some(_) => c.check(),
             None => Ok(()),
         };
         let r = checked.and_then(|()| c.run()).map(|r| c.record(&r));

@@ -1076,7 +1076,7 @@ fn work_precision_runs_a_users_case_from_flags_and_a_gait_file() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// The heading case: 90 deg settles within 3 deg with less than 20 deg of
+/// The heading case: 90 deg settles within 3 deg with less than 20 deg of
 /// overshoot, and -90 deg mirrors it.
 #[test]
 fn heading_control_settles_and_mirrors() {
