@@ -18,6 +18,7 @@ mod geometry;
 mod kinematics;
 mod robot;
 mod spec;
+mod spheroid;
 /// Random text mutations for the fuzz tests (shared with the workspace's tests).
 #[cfg(test)]
 #[path = "../../../tests/support/mutation.rs"]
@@ -30,6 +31,7 @@ pub use robot::{
     AddedMass, BodyData, Fluid, Head, Hull, Joint, JointId, JointKind, Link, LinkId,
     MAX_URDF_DEPTH, RigidBody, Robot, Side, Surface, SurfaceRole, TailStock,
 };
+pub use spheroid::prolate_spheroid_added_mass;
 
 /// Three-vector of `f64` (nalgebra), the type of every position, velocity and force here.
 pub type Vec3 = nalgebra::Vector3<f64>;
