@@ -368,16 +368,11 @@ impl LoadedSpec {
                 ),
             ));
         }
-        let p = &self.gait.params;
-        if p.pattern != Pattern::Straight || p.head_offset_rad != 0.0 {
+        if let Some(reason) = self.ignored_by_controller() {
             return Err(invalid(
                 "heading_deg",
                 deg,
-                &format!(
-                    "the controller steers with the head and the pectoral fins itself, so pattern {} with a head offset of {} deg would be ignored; leave out the pattern and head offset",
-                    p.pattern,
-                    shown_number(rounded_deg(p.head_offset_rad))
-                ),
+                &format!("{reason}; leave out the pattern and head offset"),
             ));
         }
         let rate = self.spec.control_rate_hz;
@@ -396,6 +391,21 @@ impl LoadedSpec {
         }
         self.heading_controller(0.0)?;
         Ok(())
+    }
+
+    /// Why a controller that steers with the head and the pectoral fins (the heading and
+    /// waypoint controllers) would ignore this gait's pattern or head offset, if it would:
+    /// only straight swimming with the head straight leaves them to it.
+    #[must_use]
+    pub fn ignored_by_controller(&self) -> Option<String> {
+        let p = &self.gait.params;
+        (p.pattern != Pattern::Straight || p.head_offset_rad != 0.0).then(|| {
+            format!(
+                "the controller steers with the head and the pectoral fins itself, so pattern {} with a head offset of {} deg would be ignored",
+                p.pattern,
+                shown_number(rounded_deg(p.head_offset_rad))
+            )
+        })
     }
 
     /// The heading controller to `target_rad` on this robot, with the spec's joint names

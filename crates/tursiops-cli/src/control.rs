@@ -4,9 +4,9 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::bail;
+use tursiops::Simulation;
 use tursiops::control::{HeadingGains, WaypointController, WaypointStatus};
 use tursiops::spec::{HEADING_BAND_DEG as BAND_DEG, HeadingSummary};
-use tursiops::{Pattern, Simulation};
 
 use crate::args::{OutArgs, TrackArgs};
 use crate::case::single;
@@ -42,13 +42,8 @@ fn controlled<'c>(
 /// A controller steers with the head and the pectoral fins itself: a pattern or head
 /// offset it would ignore is refused (`what` names the flag that closes the loop).
 fn no_pattern(case: &Case, what: &str) -> anyhow::Result<()> {
-    let p = &case.gait.params;
-    if p.pattern != Pattern::Straight || p.head_offset_rad != 0.0 {
-        bail!(
-            "{what}: the controller steers with the head and the pectoral fins itself, so pattern {} with a head offset of {} deg would be ignored; leave out --pattern and --head-deg",
-            p.pattern,
-            crate::output::num(crate::output::angle_deg(p.head_offset_rad))
-        );
+    if let Some(reason) = case.ignored_by_controller() {
+        bail!("{what}: {reason}; leave out --pattern and --head-deg");
     }
     Ok(())
 }

@@ -4,20 +4,12 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use tursiops::control::{Controller, HeadingController};
+use tursiops::spec::Summary;
 use tursiops::{Simulation, SimulationResult};
 
 use crate::args::SimulateArgs;
 use crate::case::{Case, case_of, single};
 use crate::output::{RunRecord, check_output};
-
-/// The `--json` record of `simulate`: the run's, with the heading response after
-/// `--heading-deg`.
-#[derive(serde::Serialize)]
-#[serde(untagged)]
-pub enum SimRecord {
-    Open(RunRecord),
-    Heading(tursiops::spec::HeadingSummary),
-}
 
 /// The single case `simulate` runs, every flag checked (the `--out` file aside).
 pub fn simulate_case(a: &SimulateArgs) -> anyhow::Result<Case> {
@@ -87,16 +79,16 @@ impl Plan {
         (&self.sim, controller)
     }
 
-    fn simulated(&self, case: &Case, result: &SimulationResult) -> SimRecord {
+    fn simulated(&self, case: &Case, result: &SimulationResult) -> Summary {
         match self.heading {
-            Some((deg, _)) => SimRecord::Heading(case.heading_summary(deg, result)),
-            None => SimRecord::Open(case.record(result)),
+            Some((deg, _)) => Summary::Heading(case.heading_summary(deg, result)),
+            None => Summary::Open(case.record(result)),
         }
     }
 }
 
 /// Runs a case of [`simulate_case`], recording the `--record` columns.
-pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<SimRecord> {
+pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<Summary> {
     let mut plan = Plan::new(a, case)?;
     let (sim, controller) = plan.parts();
     let result = sim.run_controlled(controller)?;
@@ -133,7 +125,7 @@ pub fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     match &s {
-        SimRecord::Open(rec) => {
+        Summary::Open(rec) => {
             print_record(rec)?;
             if !rec.settled {
                 eprintln!(
@@ -141,7 +133,7 @@ pub fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
                 );
             }
         }
-        SimRecord::Heading(rec) => crate::control::print_heading(rec)?,
+        Summary::Heading(rec) => crate::control::print_heading(rec)?,
     }
     Ok(ExitCode::SUCCESS)
 }

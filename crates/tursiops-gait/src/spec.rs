@@ -117,40 +117,73 @@ impl GaitOverrides {
         GaitOverrides::from_toml(&text, path)
     }
 
-    /// The numeric keys present, with their rules, in the file's order of keys.
-    fn numbers(&self) -> [(&'static str, Option<f64>, Rule); 13] {
+    /// The numeric keys, each with its field and rule, in the file's order of keys: the
+    /// one table of them.
+    fn numbers_mut(&mut self) -> [(&'static str, &mut Option<f64>, Rule); 13] {
         use Rule::{Finite, NotNegative, Positive};
         [
             (
                 "caudal_frequency_hz",
-                self.caudal_frequency_hz,
+                &mut self.caudal_frequency_hz,
                 Positive(MAX_CAUDAL_FREQUENCY_HZ),
             ),
             (
                 "caudal_amplitude_deg",
-                self.caudal_amplitude_deg,
+                &mut self.caudal_amplitude_deg,
                 NotNegative,
             ),
-            ("caudal_bias_deg", self.caudal_bias_deg, Finite),
+            ("caudal_bias_deg", &mut self.caudal_bias_deg, Finite),
             (
                 "pectoral_frequency_hz",
-                self.pectoral_frequency_hz,
+                &mut self.pectoral_frequency_hz,
                 Positive(MAX_PECTORAL_FREQUENCY_HZ),
             ),
-            ("flap_amplitude_deg", self.flap_amplitude_deg, NotNegative),
-            ("swing_amplitude_deg", self.swing_amplitude_deg, NotNegative),
             (
-                "outer_amplitude_ratio",
-                self.outer_amplitude_ratio,
+                "flap_amplitude_deg",
+                &mut self.flap_amplitude_deg,
                 NotNegative,
             ),
-            ("pectoral_phase_deg", self.pectoral_phase_deg, Finite),
-            ("swing_bias_deg", self.swing_bias_deg, Finite),
-            ("pectoral_posture_deg", self.pectoral_posture_deg, Finite),
-            ("outer_posture_deg", self.outer_posture_deg, Finite),
-            ("head_offset_deg", self.head_offset_deg, Finite),
-            ("ramp_s", self.ramp_s, NotNegative),
+            (
+                "swing_amplitude_deg",
+                &mut self.swing_amplitude_deg,
+                NotNegative,
+            ),
+            (
+                "outer_amplitude_ratio",
+                &mut self.outer_amplitude_ratio,
+                NotNegative,
+            ),
+            ("pectoral_phase_deg", &mut self.pectoral_phase_deg, Finite),
+            ("swing_bias_deg", &mut self.swing_bias_deg, Finite),
+            (
+                "pectoral_posture_deg",
+                &mut self.pectoral_posture_deg,
+                Finite,
+            ),
+            ("outer_posture_deg", &mut self.outer_posture_deg, Finite),
+            ("head_offset_deg", &mut self.head_offset_deg, Finite),
+            ("ramp_s", &mut self.ramp_s, NotNegative),
         ]
+    }
+
+    /// The numeric keys with their values and rules ([`numbers_mut`](Self::numbers_mut)).
+    fn numbers(&self) -> [(&'static str, Option<f64>, Rule); 13] {
+        let mut copy = self.clone();
+        copy.numbers_mut().map(|(k, v, rule)| (k, *v, rule))
+    }
+
+    /// The numeric gait keys, in the file's order.
+    #[must_use]
+    pub fn numeric_keys() -> [&'static str; 13] {
+        GaitOverrides::default().numbers().map(|(k, _, _)| k)
+    }
+
+    /// The field of numeric key `key`, to set or read; `None` for another key.
+    pub fn number_mut(&mut self, key: &str) -> Option<&mut Option<f64>> {
+        self.numbers_mut()
+            .into_iter()
+            .find(|(k, _, _)| *k == key)
+            .map(|(_, v, _)| v)
     }
 
     /// The value of numeric key `key` in this layer, if the layer sets it.

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use tursiops::gait::{GaitError, GaitOverrides};
+use tursiops::gait::GaitError;
 use tursiops::spec::{ModelSource, SimulationSpec};
 use tursiops::{IntegratorKind, Record};
 
@@ -283,23 +283,6 @@ fn numbers<const N: usize>(key: &str, v: &Bound<'_, PyAny>) -> PyResult<[f64; N]
     Ok(out)
 }
 
-/// The numeric gait key `key` of a layer.
-fn gait_number<'a>(g: &'a mut GaitOverrides, key: &str) -> &'a mut Option<f64> {
-    match key {
-        "pectoral_frequency_hz" => &mut g.pectoral_frequency_hz,
-        "head_offset_deg" => &mut g.head_offset_deg,
-        "caudal_frequency_hz" => &mut g.caudal_frequency_hz,
-        "caudal_amplitude_deg" => &mut g.caudal_amplitude_deg,
-        "caudal_bias_deg" => &mut g.caudal_bias_deg,
-        "flap_amplitude_deg" => &mut g.flap_amplitude_deg,
-        "swing_amplitude_deg" => &mut g.swing_amplitude_deg,
-        "pectoral_posture_deg" => &mut g.pectoral_posture_deg,
-        "outer_amplitude_ratio" => &mut g.outer_amplitude_ratio,
-        "pectoral_phase_deg" => &mut g.pectoral_phase_deg,
-        _ => &mut g.ramp_s,
-    }
-}
-
 /// A numeric spec field.
 fn spec_number<'a>(s: &'a mut SimulationSpec, key: &str) -> &'a mut f64 {
     match key {
@@ -371,7 +354,10 @@ pub fn spec_of(
                         "{key}: one value per case; tursiops.sweep runs a list of cases"
                     )));
                 }
-                *gait_number(&mut spec.gait, g) = Some(number(&key, &v)?);
+                let value = number(&key, &v)?;
+                if let Some(field) = spec.gait.number_mut(g) {
+                    *field = Some(value);
+                }
             }
             Field::Integrator => {
                 let name = text(&key, &v)?;

@@ -8,7 +8,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use tursiops::Trajectory;
-use tursiops::spec::{LoadedSpec, Summary};
+use tursiops::spec::LoadedSpec;
 
 mod heading;
 mod kwargs;
@@ -123,10 +123,7 @@ fn simulate<'py>(
     let outcome = py
         .detach(|| loaded.run(record))
         .map_err(|e| kwargs::run_error(&e))?;
-    let json = match &outcome.summary {
-        Summary::Open(s) => summary_json(s)?,
-        Summary::Heading(s) => summary_json(s)?,
-    };
+    let json = summary_json(&outcome.summary)?;
     let columns = if trajectory {
         let names: Vec<String> = loaded
             .robot
@@ -166,8 +163,7 @@ fn sweep(
         })?;
         loaded.push((spec, record));
     }
-    let specs: Vec<LoadedSpec> = loaded.iter().map(|(s, _)| s.clone()).collect();
-    let records: Vec<tursiops::Record> = loaded.iter().map(|(_, r)| *r).collect();
+    let (specs, records): (Vec<LoadedSpec>, Vec<tursiops::Record>) = loaded.into_iter().unzip();
     let total = specs.len();
     let mut rows = Vec::with_capacity(total);
     py.detach(|| {
@@ -177,10 +173,7 @@ fn sweep(
             |i| specs[i].run(records[i]),
             |i, outcome| {
                 rows.push(match outcome {
-                    Ok(o) => match &o.summary {
-                        Summary::Open(s) => summary_json(s)?,
-                        Summary::Heading(s) => summary_json(s)?,
-                    },
+                    Ok(o) => summary_json(&o.summary)?,
                     Err(e) => summary_json(
                         &specs[i].failure(&specs[i].gait.params, &kwargs::one_line(&e.to_string())),
                     )?,

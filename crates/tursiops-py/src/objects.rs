@@ -169,21 +169,7 @@ impl Gait {
         let d = PyDict::new(py);
         d.set_item("pattern", p.pattern.label())?;
         d.set_item("direction", p.direction.label())?;
-        for key in [
-            "caudal_frequency_hz",
-            "caudal_amplitude_deg",
-            "caudal_bias_deg",
-            "pectoral_frequency_hz",
-            "flap_amplitude_deg",
-            "swing_amplitude_deg",
-            "outer_amplitude_ratio",
-            "pectoral_phase_deg",
-            "swing_bias_deg",
-            "pectoral_posture_deg",
-            "outer_posture_deg",
-            "head_offset_deg",
-            "ramp_s",
-        ] {
+        for key in tursiops::gait::GaitOverrides::numeric_keys() {
             d.set_item(key, tursiops::gait::GaitSpec::value(p, key))?;
         }
         Ok(d)
