@@ -106,7 +106,7 @@ pub mod work_precision;
 pub use error::Error;
 pub use simulation::{
     ClipCounts, ComponentDerivatives, ComponentMean, DEFAULT_CONTROL_RATE_HZ, Explanation,
-    ForceColumn, MAX_RECORDED_ROWS, MAX_STEPS, Record, RecordedRow, RowSink, Simulation,
+    ForceColumn, JointHold, MAX_RECORDED_ROWS, MAX_STEPS, Record, RecordedRow, RowSink, Simulation,
     SimulationResult, Stability, Stepper, Trajectory, simulation_size,
 };
 

@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use tursiops_dynamics::{DynamicsOptions, IntegratorKind};
-use tursiops_gait::{GaitOverrides, GaitParams, GaitSpec, PatternGait};
+use tursiops_gait::{GaitOverrides, GaitParams, GaitSpec};
 use tursiops_hydro::ModelSpec;
 use tursiops_robot::{Robot, shown_number};
 
@@ -344,7 +344,7 @@ impl LoadedSpec {
     /// the gait against the robot's joints.
     fn check(&self) -> Result<(), Error> {
         self.simulation_with(self.gait.params)?.check()?;
-        PatternGait::with_joints(&self.robot, self.gait.params, &self.gait.joints)?;
+        crate::simulation::pattern_gait(&self.robot, self.gait.params, &self.gait.joints)?;
         if let Some(deg) = self.spec.heading_deg {
             self.check_heading(deg)?;
         }

@@ -15,6 +15,11 @@ pub(crate) enum Base<'a> {
 }
 
 impl Base<'_> {
+    /// The trajectory behind the tag.
+    pub(crate) fn trajectory(&self) -> &dyn JointTrajectory {
+        self.get()
+    }
+
     fn get(&self) -> &dyn JointTrajectory {
         match self {
             Base::Pattern(g) => g,

@@ -4,7 +4,9 @@ use tursiops_dynamics::{
 use tursiops_gait::{GaitParams, JointNames, PatternGait};
 use tursiops_hydro::{ForceModel, ModelSpec};
 use tursiops_metrics::TurningMetrics;
-use tursiops_robot::{JointTrajectory, Robot, Vec3};
+use tursiops_robot::{JointId, JointMotion, JointTrajectory, Robot, Vec3};
+
+use crate::control::{Base, Commands, JointCommand};
 
 use crate::error::Error;
 
@@ -14,6 +16,49 @@ mod stepper;
 pub use explain::{ComponentMean, Explanation};
 pub use stability::{ComponentDerivatives, Stability};
 pub use stepper::{ClipCounts, RecordedRow, RowSink, Stepper};
+
+/// How [`Simulation::hold`] holds a joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointHold {
+    /// At an angle, rad.
+    Angle(f64),
+    /// Turning at a rate, rad/s (a continuous joint: a propeller's shaft).
+    Rate(f64),
+}
+
+/// Every joint at rest: the gait of a vehicle that swims by its propeller and steers by
+/// held control surfaces. Its metrics average over cycles of one second.
+struct AtRest;
+
+static AT_REST: AtRest = AtRest;
+
+impl JointTrajectory for AtRest {
+    fn sample(&self, _t_s: f64, out: &mut [JointMotion]) {
+        out.fill(JointMotion::default());
+    }
+
+    fn period_s(&self) -> f64 {
+        1.0
+    }
+
+    fn constant_angle(&self, _joint: JointId) -> Option<f64> {
+        Some(0.0)
+    }
+}
+
+/// The pattern gait of `params` on `robot`, or `None` for a robot without the gait's
+/// caudal joint swimming straight (it is driven by holds alone).
+pub(crate) fn pattern_gait(
+    robot: &Robot,
+    params: GaitParams,
+    names: &JointNames,
+) -> Result<Option<PatternGait>, Error> {
+    let has_caudal = robot.joints().iter().any(|j| j.name == names.caudal);
+    if !has_caudal && params.pattern == tursiops_gait::Pattern::Straight {
+        return Ok(None);
+    }
+    Ok(Some(PatternGait::with_joints(robot, params, names)?))
+}
 
 /// A recorded trajectory, one row per recorded step (columns as vectors).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -309,6 +354,7 @@ pub struct Simulation {
     gait: GaitParams,
     joint_names: JointNames,
     custom_gait: Option<Box<dyn JointTrajectory>>,
+    holds: Vec<(JointId, JointHold)>,
     duration_s: f64,
     dt_s: f64,
     integrator: IntegratorKind,
@@ -345,6 +391,7 @@ impl Simulation {
             gait: GaitParams::default(),
             joint_names: JointNames::default(),
             custom_gait: None,
+            holds: Vec::new(),
             duration_s: 300.0,
             dt_s: 1e-3,
             integrator: IntegratorKind::Rk4,
@@ -487,6 +534,62 @@ impl Simulation {
         &self.robot
     }
 
+    /// Holds `joint` from the start: at an angle (its servo moves it there with the hydro
+    /// file's lag and holds it) or turning at a rate (a propeller's shaft, which spins up
+    /// with its lag), whatever the gait does with it. A later hold of the same joint
+    /// replaces this one. A propeller the robot's files give turns at their `rate_rpm`
+    /// unless held otherwise.
+    ///
+    /// ```
+    /// use tursiops::{JointHold, Robot, Simulation};
+    /// let robot = Robot::load("robots/remus100.urdf")?;
+    /// let model = tursiops::ModelSpec::load(robot.model_path().unwrap())?.build(&robot)?;
+    /// let rudder = robot.joint_id("rudder")?;
+    /// let sim = Simulation::new(robot, Box::new(model))
+    ///     .hold(rudder, JointHold::Angle(10f64.to_radians()))
+    ///     .dynamics(tursiops::DynamicsOptions { planar: false, ..Default::default() })
+    ///     .dt_s(0.01)
+    ///     .duration_s(40.0);
+    /// let result = sim.run()?;
+    /// assert!(result.metrics.yaw_rate_rad_s < -0.05); // trailing edge to starboard: a right turn
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn hold(mut self, joint: JointId, hold: JointHold) -> Simulation {
+        self.holds.retain(|(j, _)| *j != joint);
+        self.holds.push((joint, hold));
+        self
+    }
+
+    /// The commands every run starts with: the holds, and a propeller at its rate.
+    fn initial_commands(&self) -> Commands {
+        let mut commands = Commands::new(self.robot.joints().len());
+        if let Some(p) = self.robot.propeller() {
+            commands.set(p.joint, JointCommand::track(0.0, p.rate_rad_s));
+        }
+        for (joint, hold) in &self.holds {
+            let command = match *hold {
+                JointHold::Angle(a) => JointCommand::hold(a),
+                JointHold::Rate(r) => JointCommand::track(0.0, r),
+            };
+            commands.set(*joint, command);
+        }
+        commands
+    }
+
+    /// The gait the joints follow when not commanded: the pattern, or, for a robot
+    /// without the gait's caudal joint swimming straight (a vehicle driven by its holds
+    /// and propeller), every joint at rest.
+    fn base_gait(&self) -> Result<Base<'_>, Error> {
+        Ok(match &self.custom_gait {
+            Some(g) => Base::Custom(g.as_ref()),
+            None => match pattern_gait(&self.robot, self.gait, &self.joint_names)? {
+                Some(g) => Base::Pattern(Box::new(g)),
+                None => Base::Custom(&AT_REST),
+            },
+        })
+    }
+
     /// Runs the simulation and computes the turning metrics: [`start`](Simulation::start)
     /// and [`Stepper::step`] to the end, every joint on the gait.
     pub fn run(&self) -> Result<SimulationResult, Error> {
@@ -626,11 +729,7 @@ impl Simulation {
 
     /// The period of the gait's fastest oscillation, s.
     fn fastest_period_s(&self) -> Result<f64, Error> {
-        Ok(match &self.custom_gait {
-            Some(g) => g.fastest_period_s(),
-            None => PatternGait::with_joints(&self.robot, self.gait, &self.joint_names)?
-                .fastest_period_s(),
-        })
+        Ok(self.base_gait()?.trajectory().fastest_period_s())
     }
 
     /// The control interval in time steps (at least one).

@@ -4,7 +4,7 @@ use tursiops_dynamics::{
     AdaptiveRun, BodyDynamics, Dopri5, DynamicsError, Integrator, IntegratorKind, Rk4,
     SemiImplicitEuler, Simulator, State, StateVector, check_divergence,
 };
-use tursiops_gait::PatternGait;
+
 use tursiops_hydro::{BodyState, ForceInput, ForceModel, Wrench};
 use tursiops_metrics::{MetricsOptions, Path2, turning_metrics};
 use tursiops_robot::{JointId, JointMotion, JointTrajectory, Kinematics, Vec3};
@@ -12,7 +12,7 @@ use tursiops_robot::{JointId, JointMotion, JointTrajectory, Kinematics, Vec3};
 use super::{
     Counted, ForceColumn, Record, Simulation, SimulationResult, Trajectory, simulation_size,
 };
-use crate::control::{Base, Commands, ControlInput, Controller, Drive, JointCommand, Pending};
+use crate::control::{Commands, ControlInput, Controller, Drive, JointCommand, Pending};
 use crate::error::Error;
 
 /// How the state advances.
@@ -112,14 +112,7 @@ impl Simulation {
         self.check()?;
         let (steps, rows) = simulation_size(self.duration_s, self.dt_s, self.record_every)?;
         let control_every = self.control_every()?;
-        let base = match &self.custom_gait {
-            Some(g) => Base::Custom(g.as_ref()),
-            None => Base::Pattern(Box::new(PatternGait::with_joints(
-                &self.robot,
-                self.gait,
-                &self.joint_names,
-            )?)),
-        };
+        let base = self.base_gait()?;
         let drive = Drive::new(&self.robot, base);
         let dynamics = BodyDynamics::from_robot(&self.robot, self.dynamics)?;
         let start = self.initial_state()?;
@@ -159,7 +152,7 @@ impl Simulation {
             n: 0,
             steps,
             control_every,
-            commands: Commands::new(n_joints),
+            commands: self.initial_commands(),
             joints: vec![JointMotion::default(); n_joints],
             recorder: Recorder {
                 // Grown as rows arrive beyond the first 2^16, so that a long run that
@@ -367,7 +360,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
         self.y = self.start.0;
         self.evaluations = 0;
         self.clipped = ClipCounts::default();
-        self.commands = Commands::new(self.joints.len());
+        self.commands = self.sim.initial_commands();
         self.recorder.trajectory.clear();
         let dt_out = self.dt_out;
         let start = self.start;

@@ -125,6 +125,8 @@ fn trend_violations_are_zero_when_the_trend_holds_and_measure_a_reversal() {
         cycles: 10,
         fit_rms_m: 0.0,
         centre_m: [0.0, 0.0],
+        time_to_90_deg_s: None,
+        tactical_diameter_m: None,
     };
     let check = |cases: Vec<(f64, TurningMetrics)>| SeriesCheck {
         name: "II".into(),

@@ -34,13 +34,28 @@ pub struct BodyDynamics {
     /// Inverse of the (u, v, r) block, for the planar mode.
     planar_inverse: Matrix3<f64>,
     options: DynamicsOptions,
+    /// Fossen's truncation of the added mass's Coriolis terms: the added mass about its
+    /// own centre and that centre (see [`BodyDynamics::zero_munk_terms`]).
+    munk_zeroed: Option<(Matrix6<f64>, Vec3)>,
 }
 
 const PLANAR: [usize; 3] = [0, 1, 5];
 
+/// Fossen's `H(r)` (2021, eq. 3.29): `[[I, S(r)^T], [0, I]]`, which takes the twist at
+/// the origin to the twist at `r`.
+fn transfer(r: &Vec3) -> Matrix6<f64> {
+    let mut h = Matrix6::identity();
+    // S(r)^T = -S(r).
+    let s_t = nalgebra::Matrix3::new(0.0, r.z, -r.y, -r.z, 0.0, r.x, r.y, -r.x, 0.0);
+    h.fixed_view_mut::<3, 3>(0, 3).copy_from(&s_t);
+    h
+}
+
 impl BodyDynamics {
     /// Rigid-body mass and inertia from the robot's composite rest pose, added mass from
-    /// its hydro annotations (diagonal, eq. 45).
+    /// its hydro annotations (diagonal, eq. 45, about the point the hydro file names,
+    /// moved to the origin by `M_O = H(c)^T M_c H(c)`, Fossen 2021 eq. 3.34), with the
+    /// Munk terms zeroed where the hydro file asks for it.
     pub fn from_robot(
         robot: &Robot,
         options: DynamicsOptions,
@@ -51,11 +66,55 @@ impl BodyDynamics {
             m[(i, i)] = rb.mass_kg;
         }
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&rb.inertia_kg_m2);
-        let mut added = Matrix6::zeros();
-        for (i, a) in robot.added_mass().diagonal.iter().enumerate() {
-            added[(i, i)] = *a;
+        let a = robot.added_mass();
+        let mut at_centre = Matrix6::zeros();
+        for (i, v) in a.diagonal.iter().enumerate() {
+            at_centre[(i, i)] = *v;
         }
-        BodyDynamics::new(m, added, options)
+        let c = a.centre_m;
+        let added = if c == Vec3::zeros() {
+            at_centre
+        } else {
+            let h = transfer(&c);
+            h.transpose() * at_centre * h
+        };
+        let mut dynamics = BodyDynamics::new(m, added, options)?;
+        if a.zero_munk_terms {
+            dynamics.munk_zeroed = Some((at_centre, c));
+        }
+        Ok(dynamics)
+    }
+
+    /// Whether the added mass's Munk terms in pitch and yaw are dropped.
+    ///
+    /// Fossen's REMUS 100 model (Fossen 2021, sec. 8.4.2; `remus100.py`) sets the entries
+    /// of the added-mass Coriolis matrix `C_A(nu)` (eq. 6.43, about the hull's centre)
+    /// that couple the linear velocity with pitch and yaw to zero: `C_A[0][4]`,
+    /// `C_A[0][5]`, `C_A[1][5]`, `C_A[2][4]` and their transposes `C_A[4][0]`,
+    /// `C_A[4][2]`, `C_A[5][0]`, `C_A[5][1]`. With `a = M_A11 v_c + M_A12 omega`, the added
+    /// linear momentum at the centre, that removes `(a_z q - a_y r, a_x r, -a_x q)` from
+    /// the force and `(0, a_x w - a_z u, a_y u - a_x v)` from the moment, which holds the
+    /// destabilising Munk moment `(M_A22 - M_A11) u v` in yaw and `(M_A11 - M_A33) u w`
+    /// in pitch. `false` for the full Kirchhoff equations.
+    #[must_use]
+    pub fn zero_munk_terms(&self) -> bool {
+        self.munk_zeroed.is_some()
+    }
+
+    /// What Fossen's truncation adds back to the right-hand side: the zeroed entries of
+    /// `C_A(nu) nu` at the added mass's centre, moved to the origin.
+    #[inline]
+    fn munk_correction(&self, v: &Vec3, w: &Vec3) -> Option<Wrench> {
+        let (ma, c) = self.munk_zeroed.as_ref()?;
+        let vc = v + w.cross(c);
+        let nu = Vector6::new(vc.x, vc.y, vc.z, w.x, w.y, w.z);
+        let a = (ma * nu).fixed_rows::<3>(0).into_owned();
+        let force = Vec3::new(a.z * w.y - a.y * w.z, a.x * w.z, -a.x * w.y);
+        let moment = Vec3::new(0.0, a.x * vc.z - a.z * vc.x, a.y * vc.x - a.x * vc.y);
+        Some(Wrench {
+            force,
+            torque: moment + c.cross(&force),
+        })
     }
 
     /// From a 6x6 rigid-body mass matrix and a 6x6 added-mass matrix (both about the
@@ -97,6 +156,7 @@ impl BodyDynamics {
             inverse,
             planar_inverse,
             options,
+            munk_zeroed: None,
         })
     }
 
@@ -136,6 +196,15 @@ impl BodyDynamics {
     #[inline]
     #[must_use]
     pub fn accelerations(&self, v: &Vec3, w: &Vec3, wrench: &Wrench) -> (Vec3, Vec3) {
+        if let Some(extra) = self.munk_correction(v, w) {
+            let wrench = *wrench + extra;
+            return self.kirchhoff_accelerations(v, w, &wrench);
+        }
+        self.kirchhoff_accelerations(v, w, wrench)
+    }
+
+    #[inline]
+    fn kirchhoff_accelerations(&self, v: &Vec3, w: &Vec3, wrench: &Wrench) -> (Vec3, Vec3) {
         if self.options.planar {
             return self.planar_accelerations(v, w, wrench);
         }

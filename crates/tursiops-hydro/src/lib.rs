@@ -31,6 +31,7 @@ pub mod resistive;
 mod spec;
 pub mod unsteady_foil;
 pub mod validity;
+pub mod vehicle;
 
 // The trait, the state it reads and the composition of models, the model files, and the
 // main type of each theory; each theory's details stay in its module.

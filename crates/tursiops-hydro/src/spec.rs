@@ -29,6 +29,10 @@ use crate::quasi_steady::{
 };
 use crate::resistive::Resistive;
 use crate::unsteady_foil::{UnsteadyFoil, Wake};
+use crate::vehicle::{
+    BodyLiftDrag, ControlSurfaceForces, CrossFlowDrag, DampingTimes, LinearDamping, PropellerForces,
+    StripRule,
+};
 
 /// A parsed model file.
 #[derive(Clone, Debug, Deserialize)]
@@ -76,7 +80,74 @@ pub enum ComponentSpec {
     /// The hull's manoeuvring forces (surge drag along the axis, cross-flow drag by strips,
     /// viscous body lift, the head offset's potential force, the tail stock's lift).
     Hull(HullSpec),
+    /// Linear damping from time constants and damping ratios (Fossen 2021, sec. 8.4.2).
+    LinearDamping(LinearDampingSpec),
+    /// The hull's lift and drag against the angle of attack (Fossen's `forceLiftDrag`).
+    BodyLiftDrag(BodyLiftDragSpec),
+    /// Cross-flow drag by strips (Hoerner; Fossen's `crossFlowDrag`).
+    CrossFlowDrag(CrossFlowDragSpec),
+    /// The robot's control surfaces (rudders, stern planes).
+    ControlSurfaces(EmptySpec),
+    /// The robot's propeller.
+    Propeller(EmptySpec),
 }
+
+/// Keys of a `type = "linear-damping"` component (see docs/MODEL.md, "A streamlined
+/// vehicle").
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearDampingSpec {
+    /// Surge time constant, s.
+    pub surge_time_constant_s: f64,
+    /// Sway time constant, s.
+    pub sway_time_constant_s: f64,
+    /// Heave time constant, s.
+    pub heave_time_constant_s: f64,
+    /// Roll damping ratio.
+    pub roll_damping_ratio: f64,
+    /// Pitch damping ratio.
+    pub pitch_damping_ratio: f64,
+    /// Yaw time constant, s.
+    pub yaw_time_constant_s: f64,
+    /// How fast the surge and sway terms fade with speed, `exp(-k U)`, s/m (0: never).
+    #[serde(default)]
+    pub fade_s_m: f64,
+}
+
+/// Keys of a `type = "body-lift-drag"` component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyLiftDragSpec {
+    /// The lifting area as a fraction of length times width.
+    pub planform_fraction: f64,
+    /// The drag coefficient on the frontal disc at zero incidence.
+    pub frontal_drag_coefficient: f64,
+    /// Oswald efficiency of the induced drag.
+    pub oswald_efficiency: f64,
+}
+
+/// Keys of a `type = "cross-flow-drag"` component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrossFlowDragSpec {
+    /// Hoerner's two-dimensional cross-flow drag coefficient of the hull's section.
+    pub section_drag_coefficient: f64,
+    /// Number of strips.
+    #[serde(default = "twenty")]
+    pub strips: usize,
+    /// Where the strips sit: `midpoint` (the integral) or `fossen` (his `n + 1` points).
+    #[serde(default = "midpoint")]
+    pub rule: StripRuleSpec,
+}
+
+fn midpoint() -> StripRuleSpec {
+    StripRuleSpec::Midpoint
+}
+
+/// A component without keys of its own: it reads the robot's files.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmptySpec {}
 
 impl ComponentSpec {
     /// The component's `type` as a model file spells it.
@@ -90,6 +161,11 @@ impl ComponentSpec {
             ComponentSpec::MunkRelief(_) => "munk-relief",
             ComponentSpec::UnsteadyFoil(_) => "unsteady-foil",
             ComponentSpec::Hull(_) => "hull",
+            ComponentSpec::LinearDamping(_) => "linear-damping",
+            ComponentSpec::BodyLiftDrag(_) => "body-lift-drag",
+            ComponentSpec::CrossFlowDrag(_) => "cross-flow-drag",
+            ComponentSpec::ControlSurfaces(_) => "control-surfaces",
+            ComponentSpec::Propeller(_) => "propeller",
         }
     }
 }
@@ -302,6 +378,7 @@ choice!(WagnerTimeSpec => WagnerTime { "semichords" => Semichords, "paper" => Pa
 choice!(VirtualMassSpec => VirtualMass { "slender-body" => SlenderBody, "plate" => Plate });
 choice!(WakeSpec => Wake { "theodorsen" => Theodorsen, "quasi-steady" => QuasiSteady });
 choice!(HeadVelocitySpec => HeadVelocity { "local" => Local, "body" => Body });
+choice!(StripRuleSpec => StripRule { "midpoint" => Midpoint, "fossen" => Fossen });
 
 impl ModelSpec {
     /// Parses a model file's text; `path` labels errors.
@@ -648,9 +725,120 @@ impl ModelSpec {
                     }
                     parts.push(Part::Hydrostatics(Hydrostatics { mass_kg }));
                 }
+                ComponentSpec::LinearDamping(d) => {
+                    let robot = self.robot_for(i, robot)?;
+                    for (key, t) in [
+                        ("surge_time_constant_s", d.surge_time_constant_s),
+                        ("sway_time_constant_s", d.sway_time_constant_s),
+                        ("heave_time_constant_s", d.heave_time_constant_s),
+                        ("yaw_time_constant_s", d.yaw_time_constant_s),
+                    ] {
+                        if !(t.is_finite() && t > 0.0) {
+                            return Err(self.invalid(
+                                &format!("component[{i}].{key}"),
+                                t,
+                                "must be finite and positive",
+                            ));
+                        }
+                    }
+                    self.non_negative(
+                        i,
+                        &[
+                            ("roll_damping_ratio", d.roll_damping_ratio),
+                            ("pitch_damping_ratio", d.pitch_damping_ratio),
+                            ("fade_s_m", d.fade_s_m),
+                        ],
+                    )?;
+                    let times = DampingTimes {
+                        translation_s: [
+                            d.surge_time_constant_s,
+                            d.sway_time_constant_s,
+                            d.heave_time_constant_s,
+                        ],
+                        roll_pitch_ratio: [d.roll_damping_ratio, d.pitch_damping_ratio],
+                        yaw_s: d.yaw_time_constant_s,
+                        fade_s_m: d.fade_s_m,
+                    };
+                    let damping = LinearDamping::for_robot(robot, times).ok_or_else(|| {
+                        self.invalid(
+                            &format!("component[{i}].roll_damping_ratio"),
+                            d.roll_damping_ratio,
+                            "roll and pitch ratios need the centre of buoyancy above the centre of mass (a restoring moment); set them to 0",
+                        )
+                    })?;
+                    parts.push(Part::Other(Box::new(damping)));
+                }
+                ComponentSpec::BodyLiftDrag(b) => {
+                    let robot = self.robot_for(i, robot)?;
+                    self.non_negative(
+                        i,
+                        &[
+                            ("planform_fraction", b.planform_fraction),
+                            ("frontal_drag_coefficient", b.frontal_drag_coefficient),
+                        ],
+                    )?;
+                    if !(b.planform_fraction > 0.0) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].planform_fraction"),
+                            b.planform_fraction,
+                            "must be positive",
+                        ));
+                    }
+                    if !(b.oswald_efficiency.is_finite() && b.oswald_efficiency > 0.0) {
+                        return Err(self.invalid(
+                            &format!("component[{i}].oswald_efficiency"),
+                            b.oswald_efficiency,
+                            "must be finite and positive",
+                        ));
+                    }
+                    parts.push(Part::Other(Box::new(BodyLiftDrag::for_robot(
+                        robot,
+                        b.planform_fraction,
+                        b.frontal_drag_coefficient,
+                        b.oswald_efficiency,
+                    ))));
+                }
+                ComponentSpec::CrossFlowDrag(c) => {
+                    let robot = self.robot_for(i, robot)?;
+                    self.non_negative(
+                        i,
+                        &[("section_drag_coefficient", c.section_drag_coefficient)],
+                    )?;
+                    self.strip_count(i, c.strips)?;
+                    let body = robot.body();
+                    parts.push(Part::Other(Box::new(CrossFlowDrag {
+                        length_m: body.length_m,
+                        height_m: body.height_m,
+                        section_drag_coefficient: c.section_drag_coefficient,
+                        strips: c.strips,
+                        rule: c.rule.into(),
+                        centre_m: body.centre_of_buoyancy_m,
+                    })));
+                }
+                ComponentSpec::ControlSurfaces(_) => {
+                    parts.push(Part::Other(Box::new(ControlSurfaceForces)));
+                }
+                ComponentSpec::Propeller(_) => {
+                    parts.push(Part::Other(Box::new(PropellerForces)));
+                }
             }
         }
         Ok(Composite::from_parts(self.name.clone(), parts))
+    }
+
+    /// The robot a component reads its geometry from, or an error for a model built
+    /// for a mass alone.
+    fn robot_for<'r>(
+        &self,
+        i: usize,
+        robot: Option<&'r tursiops_robot::Robot>,
+    ) -> Result<&'r tursiops_robot::Robot, HydroError> {
+        robot.ok_or_else(|| HydroError::InvalidValue {
+            path: self.path.clone(),
+            key: format!("component[{i}].type"),
+            value: format!("{:?}", self.components[i].type_name()),
+            reason: "this component reads the robot's geometry: build the model for a robot".into(),
+        })
     }
 
     /// Each `(key, value)` of component `i` finite and not negative.

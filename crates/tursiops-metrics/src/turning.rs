@@ -84,6 +84,24 @@ pub struct TurningMetrics {
     pub fit_rms_m: f64,
     /// Centre of the fitted circle, m.
     pub centre_m: [f64; 2],
+    /// The first time the heading has changed by 90 deg from the start, s (interpolated
+    /// between samples), as manoeuvring practice reports a turning circle (ITTC,
+    /// *Recommended Procedures 7.5-04-02-01*, 2017); `None` if it never does.
+    pub time_to_90_deg_s: Option<f64>,
+    /// The tactical diameter: the path's distance across the start heading at the first
+    /// time the heading has changed by 180 deg, m (interpolated; ITTC 7.5-04-02-01);
+    /// `None` if it never turns that far.
+    pub tactical_diameter_m: Option<f64>,
+}
+
+/// When the unwrapped heading `psi` first departs from `psi[0]` by `angle`, as a
+/// fractional sample index `(i - 1) + f`.
+fn first_turn(psi: &[f64], angle: f64) -> Option<(usize, f64)> {
+    let turned = |i: usize| (psi[i] - psi[0]).abs();
+    let i = (1..psi.len()).find(|&i| turned(i) >= angle)?;
+    let (a, b) = (turned(i - 1), turned(i));
+    let f = if b > a { (angle - a) / (b - a) } else { 1.0 };
+    Some((i, f.clamp(0.0, 1.0)))
 }
 
 /// The slowest mean speed at which a path counts as swimming, m/s: below it the path
@@ -321,7 +339,16 @@ pub fn turning_metrics(
         }
         _ => (f64::INFINITY, 0.0, [f64::NAN, f64::NAN]),
     };
+    let lerp = |v: &[f64], (i, f): (usize, f64)| v[i - 1] + f * (v[i] - v[i - 1]);
+    let time_to_90 = first_turn(&heading, std::f64::consts::FRAC_PI_2).map(|k| lerp(path.t, k));
+    let tactical = first_turn(&heading, std::f64::consts::PI).map(|k| {
+        let (dx, dy) = (lerp(path.x, k) - path.x[0], lerp(path.y, k) - path.y[0]);
+        let (s0, c0) = heading[0].sin_cos();
+        (dy * c0 - dx * s0).abs()
+    });
     Ok(TurningMetrics {
+        time_to_90_deg_s: time_to_90.map(|t| t - t0),
+        tactical_diameter_m: tactical,
         yaw_rate_rad_s: yaw_rate,
         radius_m: radius,
         radius_bl: radius / opts.body_length_m,

@@ -108,7 +108,7 @@ fn joints_land_on_the_gait_angles_and_their_inertia_moves_the_body() {
     // In vacuum (no added mass): the multibody's own momentum is then conserved.
     let robot = Robot::dolphin()
         .unwrap()
-        .with_added_mass(AddedMass { diagonal: [0.0; 6] });
+        .with_added_mass(AddedMass::diagonal([0.0; 6]));
     let mut sim =
         RapierSimulator::new(&robot, &(), &Wave, RapierOptions::default(), &State::rest()).unwrap();
     let mut motions = vec![JointMotion::default(); robot.joints().len()];

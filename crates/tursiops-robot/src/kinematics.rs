@@ -381,6 +381,20 @@ impl Kinematics {
         }
     }
 
+    /// The motion of `joint` at the last [`update`](Kinematics::update) (the rest
+    /// motion before the first, or for an id beyond the robot's joints): a control
+    /// surface's deflection, a propeller's shaft rate.
+    #[must_use]
+    pub fn joint_motion(&self, joint: crate::JointId) -> JointMotion {
+        self.slots
+            .iter()
+            .find_map(|(jd, f)| match jd {
+                Some(jd) if jd.joint == joint.0 => f.motion,
+                _ => None,
+            })
+            .unwrap_or_default()
+    }
+
     /// Recomputes every element's kinematics for the given joint motions (indexed by
     /// `JointId`; a shorter slice holds the remaining joints at rest). Links whose joint
     /// motion and parent are unchanged since the last update keep their frames (a held

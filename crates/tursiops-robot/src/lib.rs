@@ -28,8 +28,8 @@ pub use error::{RobotError, shown_number, shown_text, toml_message};
 pub use geometry::{CollisionShape, GeometrySummary};
 pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics};
 pub use robot::{
-    AddedMass, BodyData, Fluid, Head, Hull, Joint, JointId, JointKind, Link, LinkId,
-    MAX_URDF_DEPTH, RigidBody, Robot, Side, Surface, SurfaceRole, TailStock,
+    AddedMass, BodyData, ControlSurface, Fluid, Head, Hull, Joint, JointId, JointKind, Link,
+    LinkId, MAX_URDF_DEPTH, Propeller, RigidBody, Robot, Side, Surface, SurfaceRole, TailStock,
 };
 pub use spheroid::prolate_spheroid_added_mass;
 

@@ -1,4 +1,4 @@
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Rotation3, Unit, UnitQuaternion, Vector3};
 
@@ -109,11 +109,83 @@ pub struct Fluid {
     pub gravity_m_s2: f64,
 }
 
-/// Diagonal added mass in the body frame (paper eq. 45, mapped to REP-103 axes).
+/// Added mass in the body frame: diagonal about a point (paper eq. 45, mapped to REP-103
+/// axes; for a body of revolution, diagonal about its centre of volume).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AddedMass {
     /// Diagonal `[surge, sway, heave]` in kg and `[roll, pitch, yaw]` in kg m^2.
     pub diagonal: [f64; 6],
+    /// The point the diagonal is about, body frame, m (the origin for the dolphin; the
+    /// hull's centre for the REMUS 100, whose centre of mass sits below it).
+    pub centre_m: Vec3,
+    /// Whether the Coriolis and centripetal terms of the added mass drop their Munk terms
+    /// in pitch and yaw, as Fossen's REMUS 100 model does (see docs/MODEL.md, "Added-mass
+    /// Coriolis terms"); `false` keeps the full Kirchhoff equations.
+    pub zero_munk_terms: bool,
+}
+
+impl AddedMass {
+    /// A diagonal about the body origin with every Kirchhoff term kept.
+    #[must_use]
+    pub fn diagonal(diagonal: [f64; 6]) -> AddedMass {
+        AddedMass {
+            diagonal,
+            centre_m: Vec3::zeros(),
+            zero_munk_terms: false,
+        }
+    }
+}
+
+/// A control surface (a rudder or a stern plane): an all-moving fin on a revolute joint
+/// whose angle is its deflection. Its lift is linear in the deflection and its drag in
+/// the deflection's square (see docs/MODEL.md, "Control surfaces").
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControlSurface {
+    /// The joint whose angle is the deflection.
+    pub joint: JointId,
+    /// The hinge axis in the body frame in the rest pose (the joint's axis), unit.
+    pub hinge_axis: Vec3,
+    /// The centre of pressure in the body frame in the rest pose, m.
+    pub centre_m: Vec3,
+    /// Planform area, m^2 (both halves of a pair sharing one joint).
+    pub area_m2: f64,
+    /// Lift slope per radian of deflection, `C_L_delta`.
+    pub lift_slope_per_rad: f64,
+}
+
+/// A propeller spun by a continuous joint, with a thrust and torque coefficient linear in
+/// the advance ratio (see docs/MODEL.md, "Propeller").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Propeller {
+    /// The continuous joint whose rate is the shaft's.
+    pub joint: JointId,
+    /// The shaft axis in the body frame (the joint's axis, pointing where it thrusts), unit.
+    pub axis: Vec3,
+    /// Where the thrust acts, body frame, m (the joint's origin in the rest pose).
+    pub position_m: Vec3,
+    /// Diameter, m.
+    pub diameter_m: f64,
+    /// `K_T` and `K_Q` at an advance ratio of zero (bollard pull).
+    pub thrust_coefficient_at_rest: f64,
+    /// See `thrust_coefficient_at_rest`.
+    pub torque_coefficient_at_rest: f64,
+    /// The advance ratio `J` of the second point of the linear fit.
+    pub advance_ratio_fit: f64,
+    /// `K_T` at `advance_ratio_fit`.
+    pub thrust_coefficient_at_fit: f64,
+    /// `K_Q` at `advance_ratio_fit`.
+    pub torque_coefficient_at_fit: f64,
+    /// Wake fraction `w`: the advance speed is `(1 - w) U`.
+    pub wake_fraction: f64,
+    /// Thrust deduction `t`: the hull feels `(1 - t) T`.
+    pub thrust_deduction: f64,
+    /// The fraction of the shaft torque that rolls the vehicle (Fossen's REMUS model
+    /// keeps a tenth, "to match experimental results").
+    pub torque_factor: f64,
+    /// The shaft rate the propeller turns at unless held otherwise, rad/s.
+    pub rate_rad_s: f64,
+    /// The fastest the shaft turns, rad/s.
+    pub max_rate_rad_s: f64,
 }
 
 /// What a lifting surface is for; force models may treat roles differently.
@@ -301,6 +373,10 @@ pub struct Robot {
     head: Option<Head>,
     hull: Option<Hull>,
     surfaces: Vec<Surface>,
+    control_surfaces: Vec<ControlSurface>,
+    propeller: Option<Propeller>,
+    /// The model file named by the hydro file, resolved against its folder.
+    model_path: Option<PathBuf>,
     /// The first-order lag of each joint's servo, s (indexed by `JointId`; 0 for none).
     servo_lag_s: Vec<f64>,
     /// The files read: the hydro file and its URDF (none for texts given directly).
@@ -320,6 +396,26 @@ impl Robot {
     #[must_use]
     pub fn servo_lag_s(&self, joint: JointId) -> f64 {
         self.servo_lag_s.get(joint.0).copied().unwrap_or(0.0)
+    }
+
+    /// The control surfaces (rudders, stern planes), in the hydro file's order.
+    #[must_use]
+    pub fn control_surfaces(&self) -> &[ControlSurface] {
+        &self.control_surfaces
+    }
+
+    /// The propeller, if the robot has one.
+    #[must_use]
+    pub fn propeller(&self) -> Option<&Propeller> {
+        self.propeller.as_ref()
+    }
+
+    /// The model file the hydro file names (key `model`) as this robot's own, resolved
+    /// against the hydro file's folder; `None` when it names none (the dolphin's and the
+    /// fish's fins take the default model).
+    #[must_use]
+    pub fn model_path(&self) -> Option<&Path> {
+        self.model_path.as_deref()
     }
 
     /// The fluid the robot swims in.

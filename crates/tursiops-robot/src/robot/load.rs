@@ -7,13 +7,15 @@ use std::path::Path;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::RobotError;
-use crate::spec::{HydroFile, RoleSpec, SideSpec};
+use crate::spec::{
+    AddedMassSpec, ControlSurfaceSpec, HydroFile, PropellerSpec, RoleSpec, SideSpec,
+};
 use crate::{Mat3, Vec3};
 
 use super::urdf_fast::Description;
 use super::{
-    AddedMass, BodyData, Fluid, Head, Hull, Joint, JointId, JointKind, Link, LinkId, NEXT_ROBOT_ID,
-    Robot, Side, Surface, SurfaceRole, TailStock,
+    AddedMass, BodyData, ControlSurface, Fluid, Head, Hull, Joint, JointId, JointKind, Link,
+    LinkId, NEXT_ROBOT_ID, Propeller, Robot, Side, Surface, SurfaceRole, TailStock,
 };
 use crate::spec::HullSpec;
 
@@ -128,6 +130,185 @@ fn hull(path: &Path, h: &HullSpec) -> Result<Hull, RobotError> {
         stations,
         nose_x_m: h.nose_x_m,
         tail_stock,
+    })
+}
+
+/// The `[added_mass]` table: a diagonal given entry by entry, or Lamb's spheroid for the
+/// five entries potential flow gives (roll stays explicit).
+fn added_mass(hp: &Path, a: &AddedMassSpec, rho: f64) -> Result<AddedMass, RobotError> {
+    let given = [
+        ("surge_kg", a.surge_kg),
+        ("sway_kg", a.sway_kg),
+        ("heave_kg", a.heave_kg),
+        ("pitch_kg_m2", a.pitch_kg_m2),
+        ("yaw_kg_m2", a.yaw_kg_m2),
+    ];
+    let five = match a.prolate_spheroid_semi_axes_m {
+        Some([sa, sb]) => {
+            if let Some((key, Some(v))) = given.iter().find(|(_, v)| v.is_some()) {
+                return Err(invalid(
+                    hp,
+                    format!("added_mass.{key}"),
+                    *v,
+                    "is given by added_mass.prolate_spheroid_semi_axes_m (Lamb's k-factors); give one or the other",
+                ));
+            }
+            let key = "added_mass.prolate_spheroid_semi_axes_m";
+            positive(hp, key, sa)?;
+            positive(hp, key, sb)?;
+            crate::prolate_spheroid_added_mass(sa, sb, rho).ok_or_else(|| {
+                invalid(
+                    hp,
+                    key,
+                    sb,
+                    "the second semi-axis (the radius) must not exceed the first (half the length)",
+                )
+            })?
+        }
+        None => {
+            let mut five = [0.0; 5];
+            for (slot, (key, v)) in five.iter_mut().zip(given) {
+                let key = format!("added_mass.{key}");
+                let v = v.ok_or_else(|| RobotError::Toml {
+                    path: hp.to_path_buf(),
+                    message: format!(
+                        "missing key `{key}` (or added_mass.prolate_spheroid_semi_axes_m)"
+                    ),
+                })?;
+                *slot = non_negative(hp, &key, v)?;
+            }
+            five
+        }
+    };
+    let [surge, sway, heave, pitch, yaw] = five;
+    let roll = non_negative(hp, "added_mass.roll_kg_m2", a.roll_kg_m2)?;
+    Ok(AddedMass {
+        diagonal: [surge, sway, heave, roll, pitch, yaw],
+        centre_m: match a.centre_m {
+            Some(c) => finite3(hp, "added_mass.centre_m", c)?,
+            None => Vec3::zeros(),
+        },
+        zero_munk_terms: a.zero_munk_terms,
+    })
+}
+
+/// A joint named by a hydro-file key, with the kind the key needs.
+fn named_joint(
+    hp: &Path,
+    key: &str,
+    name: &str,
+    robot: &Robot,
+    wanted: &str,
+    ok: impl Fn(&JointKind) -> bool,
+) -> Result<JointId, RobotError> {
+    let bad = |reason: String| RobotError::InvalidValue {
+        path: hp.to_path_buf(),
+        key: key.to_string(),
+        value: crate::shown_text(name),
+        reason,
+    };
+    let j = robot
+        .joints()
+        .iter()
+        .position(|j| j.name == name)
+        .ok_or_else(|| bad("no such joint in the URDF".into()))?;
+    if !ok(&robot.joints()[j].kind) {
+        return Err(bad(format!("must be a {wanted} joint")));
+    }
+    Ok(JointId(j))
+}
+
+/// The `[[control_surface]]` tables, placed in the body frame of the rest pose.
+fn control_surfaces(
+    hp: &Path,
+    specs: &[ControlSurfaceSpec],
+    robot: &Robot,
+) -> Result<Vec<ControlSurface>, RobotError> {
+    let poses = robot.link_poses(&[]);
+    let mut out = Vec::with_capacity(specs.len());
+    for (i, c) in specs.iter().enumerate() {
+        let k = |name: &str| format!("control_surface[{i}].{name}");
+        let joint = named_joint(hp, &k("joint"), &c.joint, robot, "revolute", |kind| {
+            matches!(kind, JointKind::Revolute { .. })
+        })?;
+        if let Some(j) = specs[..i].iter().position(|o| o.joint == c.joint) {
+            return Err(RobotError::InvalidValue {
+                path: hp.to_path_buf(),
+                key: k("joint"),
+                value: crate::shown_text(&c.joint),
+                reason: format!("control_surface[{j}] is already on this joint"),
+            });
+        }
+        let jt = &robot.joints()[joint.0];
+        let pose = poses[jt.child.0];
+        let centre = finite3(hp, &k("centre_m"), c.centre_m)?;
+        out.push(ControlSurface {
+            joint,
+            hinge_axis: pose.rotation * jt.axis.into_inner(),
+            centre_m: (pose * nalgebra::Point3::from(centre)).coords,
+            area_m2: positive(hp, &k("area_m2"), c.area_m2)?,
+            lift_slope_per_rad: non_negative(hp, &k("lift_slope_per_rad"), c.lift_slope_per_rad)?,
+        });
+    }
+    Ok(out)
+}
+
+/// The `[propeller]` table.
+fn propeller(hp: &Path, p: &PropellerSpec, robot: &Robot) -> Result<Propeller, RobotError> {
+    let joint = named_joint(hp, "propeller.joint", &p.joint, robot, "continuous", |kind| {
+        matches!(kind, JointKind::Continuous)
+    })?;
+    let jt = &robot.joints()[joint.0];
+    let pose = robot.link_poses(&[])[jt.child.0];
+    let k = |name: &str| format!("propeller.{name}");
+    let fraction = |name: &str, v: f64| {
+        if v.is_finite() && (0.0..1.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err(invalid(hp, k(name), v, "must be at least 0 and below 1"))
+        }
+    };
+    let rpm = std::f64::consts::TAU / 60.0;
+    let max_rate = positive(hp, &k("max_rate_rpm"), p.max_rate_rpm)?;
+    if !(p.rate_rpm.is_finite() && p.rate_rpm.abs() <= max_rate) {
+        return Err(invalid(
+            hp,
+            k("rate_rpm"),
+            p.rate_rpm,
+            "must be finite and within propeller.max_rate_rpm",
+        ));
+    }
+    Ok(Propeller {
+        joint,
+        axis: pose.rotation * jt.axis.into_inner(),
+        position_m: pose.translation.vector,
+        diameter_m: positive(hp, &k("diameter_m"), p.diameter_m)?,
+        thrust_coefficient_at_rest: non_negative(
+            hp,
+            &k("thrust_coefficient_at_rest"),
+            p.thrust_coefficient_at_rest,
+        )?,
+        torque_coefficient_at_rest: non_negative(
+            hp,
+            &k("torque_coefficient_at_rest"),
+            p.torque_coefficient_at_rest,
+        )?,
+        advance_ratio_fit: positive(hp, &k("advance_ratio_fit"), p.advance_ratio_fit)?,
+        thrust_coefficient_at_fit: non_negative(
+            hp,
+            &k("thrust_coefficient_at_fit"),
+            p.thrust_coefficient_at_fit,
+        )?,
+        torque_coefficient_at_fit: non_negative(
+            hp,
+            &k("torque_coefficient_at_fit"),
+            p.torque_coefficient_at_fit,
+        )?,
+        wake_fraction: fraction("wake_fraction", p.wake_fraction)?,
+        thrust_deduction: fraction("thrust_deduction", p.thrust_deduction)?,
+        torque_factor: non_negative(hp, &k("torque_factor"), p.torque_factor)?,
+        rate_rad_s: p.rate_rpm * rpm,
+        max_rate_rad_s: max_rate * rpm,
     })
 }
 
@@ -317,17 +498,7 @@ impl Robot {
             buoyancy_volume_m3: non_negative(hp, "body.buoyancy_volume_m3", b.buoyancy_volume_m3)?,
             centre_of_buoyancy_m: finite3(hp, "body.centre_of_buoyancy_m", b.centre_of_buoyancy_m)?,
         };
-        let a = &file.added_mass;
-        let added_mass = AddedMass {
-            diagonal: [
-                non_negative(hp, "added_mass.surge_kg", a.surge_kg)?,
-                non_negative(hp, "added_mass.sway_kg", a.sway_kg)?,
-                non_negative(hp, "added_mass.heave_kg", a.heave_kg)?,
-                non_negative(hp, "added_mass.roll_kg_m2", a.roll_kg_m2)?,
-                non_negative(hp, "added_mass.pitch_kg_m2", a.pitch_kg_m2)?,
-                non_negative(hp, "added_mass.yaw_kg_m2", a.yaw_kg_m2)?,
-            ],
-        };
+        let added_mass = added_mass(hp, &file.added_mass, fluid.density_kg_m3)?;
         let head = match &file.head {
             None => None,
             Some(h) => Some(Head {
@@ -437,7 +608,19 @@ impl Robot {
             }
             servo_lag_s[j] = non_negative(hp, &format!("servo[{i}].lag_s"), sv.lag_s)?;
         }
-        let robot = Robot {
+        let model_path = match &file.model {
+            None => None,
+            Some(m) if m.trim().is_empty() || m.chars().any(char::is_control) => {
+                return Err(RobotError::InvalidValue {
+                    path: hp.to_path_buf(),
+                    key: "model".into(),
+                    value: crate::shown_text(m),
+                    reason: "must name a model file (relative to this one)".into(),
+                });
+            }
+            Some(m) => Some(hp.parent().unwrap_or(Path::new(".")).join(m)),
+        };
+        let mut robot = Robot {
             name: robot_name,
             source: source.to_string(),
             links,
@@ -448,9 +631,17 @@ impl Robot {
             head,
             hull,
             surfaces,
+            control_surfaces: Vec::new(),
+            propeller: None,
+            model_path,
             servo_lag_s,
             files: Vec::new(),
             id: NEXT_ROBOT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        };
+        robot.control_surfaces = control_surfaces(hp, &file.control_surface, &robot)?;
+        robot.propeller = match &file.propeller {
+            None => None,
+            Some(p) => Some(propeller(hp, p, &robot)?),
         };
         // The body frame must sit at the composite centre of mass (DESIGN.md): the
         // dynamics take moments about the origin.
