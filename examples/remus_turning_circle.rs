@@ -36,7 +36,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // Pitch nose up, as Fossen reports it: REP-103's pitch is positive nose down.
         let tail = result.trajectory.pitch_rad.len() * 4 / 5;
         let pitch = &result.trajectory.pitch_rad[tail..];
-        let pitch_up_deg = -pitch.iter().sum::<f64>() / pitch.len() as f64 * 180.0 / std::f64::consts::PI;
+        let pitch_up_deg =
+            -pitch.iter().sum::<f64>() / pitch.len() as f64 * 180.0 / std::f64::consts::PI;
         println!(
             "{deg:4.0} deg  {:+.5} rad/s  {:6.2} m  {:.4} m/s  {:+.3} deg  {:6.2} s  {:6.2} m",
             m.yaw_rate_rad_s,

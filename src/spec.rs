@@ -31,13 +31,13 @@ use serde::{Deserialize, Serialize};
 use tursiops_dynamics::{DynamicsOptions, IntegratorKind};
 use tursiops_gait::{GaitOverrides, GaitParams, GaitSpec};
 use tursiops_hydro::ModelSpec;
-use tursiops_robot::{Robot, shown_number};
+use tursiops_robot::{JointId, Robot, shown_number, shown_text};
 
 use tursiops_gait::Pattern;
 use tursiops_metrics::heading_response;
 
 use crate::control::{HeadingController, HeadingGains};
-use crate::{Error, Simulation, SimulationResult};
+use crate::{Error, JointHold, Simulation, SimulationResult};
 
 /// Where the force model comes from.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -140,7 +140,8 @@ pub struct SimulationSpec {
     /// The robot: a `*.hydro.toml` (naming its URDF) or a `*.urdf` with a sibling
     /// `*.hydro.toml`; `None` for the embedded dolphin.
     pub robot: Option<PathBuf>,
-    /// The force model (default: the embedded `paper` model).
+    /// The force model (default: the embedded `paper` model, or the robot's own where
+    /// its hydro file names one with the key `model`, as the REMUS 100's does).
     pub model: ModelSource,
     /// A gait file, layered over the model's `[gait_defaults]`.
     pub gait_file: Option<PathBuf>,
@@ -174,6 +175,21 @@ pub struct SimulationSpec {
     /// pectoral fins, with the gait's fin stroke, over the gait's caudal beat); `None`
     /// (the default) runs the gait open loop.
     pub heading_deg: Option<f64>,
+    /// Joints held from the start, whatever the gait does with them (see
+    /// [`Simulation::hold`]): a rudder at an angle, a propeller at a rate.
+    pub holds: Vec<HoldSpec>,
+}
+
+/// A joint held from the start: at `angle_deg` or turning at `rate_rpm` (one of them).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HoldSpec {
+    /// The joint's name in the URDF.
+    pub joint: String,
+    /// The angle to hold, deg.
+    pub angle_deg: Option<f64>,
+    /// The rate to turn at, rev/min (a continuous joint).
+    pub rate_rpm: Option<f64>,
 }
 
 impl Default for SimulationSpec {
@@ -194,6 +210,7 @@ impl Default for SimulationSpec {
             tank_size_m: None,
             control_rate_hz: crate::DEFAULT_CONTROL_RATE_HZ,
             heading_deg: None,
+            holds: Vec::new(),
         }
     }
 }
@@ -298,12 +315,21 @@ impl SimulationSpec {
             Some(p) => Robot::load(p)?,
             None => Robot::dolphin()?,
         };
-        let model = self.model.load()?;
+        // The default stands for the robot's own model where its hydro file names one.
+        let own = match (&self.model, robot.model_path()) {
+            (ModelSource::Paper, Some(p)) => Some(p.to_path_buf()),
+            _ => None,
+        };
+        let model = match &own {
+            Some(p) => ModelSpec::load(p)?,
+            None => self.model.load()?,
+        };
         let mut files: Vec<PathBuf> = Vec::new();
         files.extend(self.robot.iter().cloned());
         files.extend(robot.files().iter().cloned());
         files.extend(self.gait_file.iter().cloned());
         files.extend(self.model.file().map(Path::to_path_buf));
+        files.extend(own);
         let mut loaded = self.load_with(robot, model)?;
         loaded.files = files;
         Ok(loaded)
@@ -441,6 +467,8 @@ impl LoadedSpec {
             radius_bl: finite(m.radius_bl),
             speed_m_s: m.speed_m_s,
             surge_m_s: m.surge_m_s,
+            time_to_90_deg_s: m.time_to_90_deg_s,
+            tactical_diameter_m: m.tactical_diameter_m,
             settled: m.settled,
             transient_s: m.transient_s,
             cycles: m.cycles,
@@ -550,7 +578,113 @@ impl LoadedSpec {
             .duration_s(s.duration_s)
             .dt_s(s.dt_s)
             .control_rate_hz(s.control_rate_hz);
+        let mut sim = sim;
+        for (joint, hold) in self.holds()? {
+            sim = sim.hold(joint, hold);
+        }
         self.with_tank(sim)
+    }
+
+    /// The spec's holds on this robot: each joint named once and known, exactly one of
+    /// an angle (within the joint's limits) and a rate (a continuous joint, within a
+    /// propeller's top rate), every number finite. Errors are keyed `holds[i].FIELD`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] naming the hold.
+    pub fn holds(&self) -> Result<Vec<(JointId, JointHold)>, Error> {
+        let mut out = Vec::with_capacity(self.spec.holds.len());
+        for (i, h) in self.spec.holds.iter().enumerate() {
+            let key = |field: &str| format!("holds[{i}].{field}");
+            let bad = |field: &str, value: String, reason: String| Error::InvalidValue {
+                key: key(field),
+                value,
+                reason,
+            };
+            let shown_name = shown_text(&h.joint);
+            let Ok(joint) = self.robot.joint_id(&h.joint) else {
+                let names: Vec<&str> = self
+                    .robot
+                    .joints()
+                    .iter()
+                    .filter(|j| j.is_movable())
+                    .map(|j| j.name.as_str())
+                    .collect();
+                return Err(bad(
+                    "joint",
+                    shown_name,
+                    format!(
+                        "no such joint in robot `{}` (its joints: {})",
+                        shown_text(self.robot.name()),
+                        names.join(", ")
+                    ),
+                ));
+            };
+            if self.spec.holds[..i].iter().any(|o| o.joint == h.joint) {
+                return Err(bad("joint", shown_name, "is held twice".into()));
+            }
+            let j = &self.robot.joints()[joint.0];
+            if !j.is_movable() {
+                return Err(bad("joint", shown_name, "is a fixed joint".into()));
+            }
+            // A hold's value as `--hold` writes it: `rudder=10`, `propeller=1200rpm`.
+            let held = |v: f64, unit: &str| format!("{shown_name}={}{unit}", shown_number(v));
+            let hold = match (h.angle_deg, h.rate_rpm) {
+                (Some(deg), None) => {
+                    if !deg.is_finite() {
+                        return Err(bad("angle_deg", held(deg, ""), "must be finite".into()));
+                    }
+                    if !j.within_limits(deg.to_radians()) {
+                        let (lo, hi) = j.limits_rad().unwrap_or((0.0, 0.0));
+                        return Err(bad(
+                            "angle_deg",
+                            held(deg, ""),
+                            format!(
+                                "outside the joint's limits, {} to {} deg",
+                                shown_number(rounded_deg(lo)),
+                                shown_number(rounded_deg(hi))
+                            ),
+                        ));
+                    }
+                    JointHold::Angle(deg.to_radians())
+                }
+                (None, Some(rpm)) => {
+                    if !rpm.is_finite() {
+                        return Err(bad("rate_rpm", held(rpm, "rpm"), "must be finite".into()));
+                    }
+                    if j.limits_rad().is_some() {
+                        return Err(bad(
+                            "rate_rpm",
+                            held(rpm, "rpm"),
+                            "has angle limits: hold it at an angle (a rate is for a continuous joint)".into(),
+                        ));
+                    }
+                    let rate = rpm * std::f64::consts::TAU / 60.0;
+                    if let Some(p) = self.robot.propeller().filter(|p| p.joint == joint)
+                        && rate.abs() > p.max_rate_rad_s * (1.0 + 1e-12)
+                    {
+                        let top = p.max_rate_rad_s * 60.0 / std::f64::consts::TAU;
+                        return Err(bad(
+                            "rate_rpm",
+                            held(rpm, "rpm"),
+                            format!(
+                                "faster than the propeller's top rate, {} rpm",
+                                shown_number((top * 1e6).round() / 1e6)
+                            ),
+                        ));
+                    }
+                    JointHold::Rate(rate)
+                }
+                _ => {
+                    return Err(bad(
+                        "angle_deg",
+                        "both or neither".into(),
+                        "give exactly one of angle_deg and rate_rpm".into(),
+                    ));
+                }
+            };
+            out.push((joint, hold));
+        }
+        Ok(out)
     }
 
     #[cfg(feature = "rapier")]
@@ -626,6 +760,11 @@ pub struct RunSummary {
     pub speed_m_s: f64,
     /// Signed mean surge: negative when the robot swims tail first, m/s.
     pub surge_m_s: f64,
+    /// When the heading first changed by 90 deg, s; `None` if it never did.
+    pub time_to_90_deg_s: Option<f64>,
+    /// The path's distance across the start heading when the heading first changed by
+    /// 180 deg, m; `None` if it never did.
+    pub tactical_diameter_m: Option<f64>,
     /// Whether the yaw rate and speed settled (else the metrics are the run's last half).
     pub settled: bool,
     /// When the steady cycles begin, s.

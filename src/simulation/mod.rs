@@ -46,18 +46,23 @@ impl JointTrajectory for AtRest {
     }
 }
 
-/// The pattern gait of `params` on `robot`, or `None` for a robot without the gait's
-/// caudal joint swimming straight (it is driven by holds alone).
-pub(crate) fn pattern_gait(
+/// The pattern gait of `params` on `robot` as a simulation drives it, or `None` for a
+/// robot without the gait's caudal joint swimming straight: a vehicle such as the REMUS
+/// 100, driven by its holds and propeller with every other joint at rest.
+///
+/// # Errors
+/// As [`PatternGait::with_joints`]: a pattern whose joints the robot lacks, a setting
+/// out of range.
+pub fn pattern_gait(
     robot: &Robot,
     params: GaitParams,
     names: &JointNames,
-) -> Result<Option<PatternGait>, Error> {
+) -> Result<Option<PatternGait>, tursiops_gait::GaitError> {
     let has_caudal = robot.joints().iter().any(|j| j.name == names.caudal);
     if !has_caudal && params.pattern == tursiops_gait::Pattern::Straight {
         return Ok(None);
     }
-    Ok(Some(PatternGait::with_joints(robot, params, names)?))
+    PatternGait::with_joints(robot, params, names).map(Some)
 }
 
 /// A recorded trajectory, one row per recorded step (columns as vectors).

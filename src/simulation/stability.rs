@@ -198,6 +198,13 @@ impl Simulation {
                     .into(),
             });
         }
+        if !self.holds.is_empty() || self.robot.propeller().is_some() {
+            return Err(Error::InvalidValue {
+                key: "holds".into(),
+                value: format!("{}", self.holds.len()),
+                reason: "the stability analysis averages the gait alone; held joints and propellers are not linearised".into(),
+            });
+        }
         let run = self.run()?;
         let tr = &run.trajectory;
         let period = run.period_s;

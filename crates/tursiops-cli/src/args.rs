@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use tursiops::gait::Pattern;
 use tursiops_calibrate::Parameter;
 
-use crate::values::{self, ModelArg, Six, TankArg};
+use crate::values::{self, Holds, ModelArg, Six, TankArg};
 
 /// Simulate how bionic underwater robots swim and turn.
 #[derive(Debug, Parser)]
@@ -456,6 +456,17 @@ pub struct GaitArgs {
     /// 6.0 x 4.0 x 1.5 m tank, or LX,LY,LZ in metres; centred on the start point.
     #[arg(long, value_name = "paper|LX,LY,LZ", value_parser = values::tank)]
     pub tank: Option<TankArg>,
+    /// Hold joints from the start, whatever the gait does with them: NAME=DEG, or
+    /// NAME=RPMrpm for a continuous joint's rate, comma-separated (for the REMUS 100,
+    /// `rudder=10` or `rudder=10,propeller=1200rpm`). The joints' servos move there with
+    /// the hydro file's lags; a propeller turns at its file's rate unless held.
+    #[arg(
+        long = "hold",
+        value_name = "NAME=DEG,...",
+        allow_hyphen_values = true,
+        value_parser = values::holds
+    )]
+    pub hold: Option<Holds>,
     /// Initial body-frame twist vx,vy,vz,wx,wy,wz (m/s, rad/s).
     #[arg(
         long = "initial-twist",

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::bail;
-use tursiops::gait::{Direction, GaitError, GaitOverrides, PatternGait};
+use tursiops::gait::{Direction, GaitError, GaitOverrides};
 use tursiops::hydro::ModelSpec;
 use tursiops::rapier::Tank;
 use tursiops::robot::Robot;
@@ -97,7 +97,8 @@ fn flag_error(e: GaitError) -> anyhow::Error {
 }
 
 /// The spec fields the flags set that are not gait keys, and their flags.
-const SPEC_FLAGS: [(&str, &str); 9] = [
+const SPEC_FLAGS: [(&str, &str); 10] = [
+    ("holds", "--hold"),
     ("heading_deg", "--heading-deg"),
     ("duration_s", "--duration"),
     ("dt_s", "--dt"),
@@ -147,6 +148,7 @@ impl GaitArgs {
                 TankArg::Paper => Tank::paper().size_m,
                 TankArg::Size(size_m) => size_m,
             }),
+            holds: self.hold.clone().map(|h| h.0).unwrap_or_default(),
             ..SimulationSpec::default()
         }
     }
@@ -312,7 +314,7 @@ impl Case {
     /// can follow, its fin frequency in range, a fixed time step that resolves it), with
     /// their keys named as the flags that set them.
     pub fn check(&self) -> anyhow::Result<()> {
-        PatternGait::with_joints(&self.robot, self.gait.params, &self.gait.joints)
+        tursiops::pattern_gait(&self.robot, self.gait.params, &self.gait.joints)
             .map_err(flag_error)?;
         self.simulation()?.check().map_err(spec_error)?;
         Ok(())

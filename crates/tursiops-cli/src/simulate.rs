@@ -155,6 +155,12 @@ pub fn print_record(r: &RunRecord) -> std::io::Result<()> {
     outln!("  turning radius      {radius}");
     outln!("  speed               {:.4} m/s", r.speed_m_s);
     outln!("  surge               {:.4} m/s", r.surge_m_s);
+    if let Some(t) = r.time_to_90_deg_s {
+        outln!("  time to 90 deg      {t:.2} s");
+    }
+    if let Some(d) = r.tactical_diameter_m {
+        outln!("  tactical diameter   {d:.4} m");
+    }
     outln!(
         "  settled             {} (transient {:.1} s, {} cycles of {:.3} s averaged)",
         if r.settled { "yes" } else { "NO" },

@@ -192,3 +192,52 @@ mod tests {
         assert!(named("").is_err());
     }
 }
+
+/// `NAME=DEG,...` or `NAME=RPMrpm`: joints held from the start, at an angle in degrees
+/// or (with the suffix `rpm`) turning at a rate; each joint once.
+pub fn holds(s: &str) -> Result<Holds, String> {
+    let mut out: Vec<tursiops::spec::HoldSpec> = Vec::new();
+    for item in s.split(',').map(str::trim) {
+        let Some((name, value)) = item.split_once('=') else {
+            return Err(format!(
+                "`{}`: expected NAME=DEG or NAME=RPMrpm (for example rudder=10,propeller=1200rpm)",
+                tursiops::robot::shown_text(item)
+            ));
+        };
+        let (name, value) = (name.trim(), value.trim());
+        if name.is_empty() {
+            return Err(format!(
+                "`{}`: no joint name before `=`",
+                tursiops::robot::shown_text(item)
+            ));
+        }
+        if out.iter().any(|h| h.joint == name) {
+            return Err(format!(
+                "joint `{}` is held twice",
+                tursiops::robot::shown_text(name)
+            ));
+        }
+        let (number, rpm) = match value.strip_suffix("rpm") {
+            Some(n) => (n.trim(), true),
+            None => (value, false),
+        };
+        let v: f64 = number.parse().map_err(|_| {
+            format!(
+                "`{}`: `{}` is not a number{}",
+                tursiops::robot::shown_text(item),
+                tursiops::robot::shown_text(number),
+                if rpm { " of rpm" } else { " of degrees" }
+            )
+        })?;
+        out.push(tursiops::spec::HoldSpec {
+            joint: name.to_string(),
+            angle_deg: (!rpm).then_some(v),
+            rate_rpm: rpm.then_some(v),
+        });
+    }
+    Ok(Holds(out))
+}
+
+/// What `--hold` holds.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Holds(pub Vec<tursiops::spec::HoldSpec>);

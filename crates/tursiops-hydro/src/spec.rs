@@ -30,8 +30,8 @@ use crate::quasi_steady::{
 use crate::resistive::Resistive;
 use crate::unsteady_foil::{UnsteadyFoil, Wake};
 use crate::vehicle::{
-    BodyLiftDrag, ControlSurfaceForces, CrossFlowDrag, DampingTimes, LinearDamping, PropellerForces,
-    StripRule,
+    BodyLiftDrag, ControlSurfaceForces, CrossFlowDrag, DampingTimes, LinearDamping,
+    PropellerForces, StripRule,
 };
 
 /// A parsed model file.

@@ -327,10 +327,10 @@ impl ForceModel for PropellerForces {
         let n2 = n.abs() * n;
         let (thrust, torque) = if n > 0.0 {
             // K_T(J) |n| n = K_T0 |n| n + slope (V_a / D) |n|, the J of K_T(J) times n^2.
-            let kt = (p.thrust_coefficient_at_fit - p.thrust_coefficient_at_rest)
-                / p.advance_ratio_fit;
-            let kq = (p.torque_coefficient_at_fit - p.torque_coefficient_at_rest)
-                / p.advance_ratio_fit;
+            let kt =
+                (p.thrust_coefficient_at_fit - p.thrust_coefficient_at_rest) / p.advance_ratio_fit;
+            let kq =
+                (p.torque_coefficient_at_fit - p.torque_coefficient_at_rest) / p.advance_ratio_fit;
             (
                 rho * d.powi(4) * (p.thrust_coefficient_at_rest * n2 + kt * (va / d) * n.abs()),
                 rho * d.powi(5) * (p.torque_coefficient_at_rest * n2 + kq * (va / d) * n.abs()),

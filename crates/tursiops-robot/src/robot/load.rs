@@ -255,9 +255,14 @@ fn control_surfaces(
 
 /// The `[propeller]` table.
 fn propeller(hp: &Path, p: &PropellerSpec, robot: &Robot) -> Result<Propeller, RobotError> {
-    let joint = named_joint(hp, "propeller.joint", &p.joint, robot, "continuous", |kind| {
-        matches!(kind, JointKind::Continuous)
-    })?;
+    let joint = named_joint(
+        hp,
+        "propeller.joint",
+        &p.joint,
+        robot,
+        "continuous",
+        |kind| matches!(kind, JointKind::Continuous),
+    )?;
     let jt = &robot.joints()[joint.0];
     let pose = robot.link_poses(&[])[jt.child.0];
     let k = |name: &str| format!("propeller.{name}");
