@@ -15,7 +15,31 @@ pub fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
     let geo = robot.geometry();
     let i = rb.inertia_kg_m2;
     let links = robot.links();
-    let am = robot.added_mass().diagonal;
+    let added = robot.added_mass();
+    let am = added.diagonal;
+    let c = added.centre_m;
+    let control: Vec<_> = robot
+        .control_surfaces()
+        .iter()
+        .map(|s| {
+            json!({
+                "joint": robot.joints()[s.joint.0].name,
+                "area_m2": s.area_m2,
+                "lift_slope_per_rad": s.lift_slope_per_rad,
+                "centre_m": [s.centre_m.x, s.centre_m.y, s.centre_m.z],
+                "hinge_axis": [s.hinge_axis.x, s.hinge_axis.y, s.hinge_axis.z],
+            })
+        })
+        .collect();
+    let rpm = 60.0 / std::f64::consts::TAU;
+    let propeller = robot.propeller().map(|p| {
+        json!({
+            "joint": robot.joints()[p.joint.0].name,
+            "diameter_m": p.diameter_m,
+            "rate_rpm": p.rate_rad_s * rpm,
+            "max_rate_rpm": p.max_rate_rad_s * rpm,
+        })
+    });
     if a.json {
         let joints: Vec<_> = robot
             .joints()
@@ -56,7 +80,10 @@ pub fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
             "body_length_m": robot.body().length_m,
             "wetted_area_m2": robot.body().wetted_area_m2,
             "buoyancy_volume_m3": robot.body().buoyancy_volume_m3,
-            "added_mass": {"surge_kg": am[0], "sway_kg": am[1], "heave_kg": am[2], "roll_kg_m2": am[3], "pitch_kg_m2": am[4], "yaw_kg_m2": am[5]},
+            "added_mass": {"surge_kg": am[0], "sway_kg": am[1], "heave_kg": am[2], "roll_kg_m2": am[3], "pitch_kg_m2": am[4], "yaw_kg_m2": am[5], "centre_m": [c.x, c.y, c.z], "zero_munk_terms": added.zero_munk_terms},
+            "control_surfaces": control,
+            "propeller": propeller,
+            "model": robot.model_path().map(|p| p.display().to_string()),
             "head_area_m2": robot.head().map(|h| h.area_m2),
             "joints": joints,
             "surfaces": surfaces,
@@ -99,6 +126,23 @@ pub fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
         "  added mass        surge {:.3} sway {:.3} heave {:.3} kg; roll {:.3} pitch {:.3} yaw {:.3} kg m^2",
         am[0], am[1], am[2], am[3], am[4], am[5]
     )?;
+    if c != tursiops::Vec3::zeros() || added.zero_munk_terms {
+        writeln!(
+            out,
+            "                    about [{:.4}, {:.4}, {:.4}] m{}",
+            c.x,
+            c.y,
+            c.z,
+            if added.zero_munk_terms {
+                "; Munk terms in pitch and yaw dropped (Fossen)"
+            } else {
+                ""
+            }
+        )?;
+    }
+    if let Some(m) = robot.model_path() {
+        writeln!(out, "  model             {}", m.display())?;
+    }
     writeln!(
         out,
         "  length            {:.3} m, wetted area {:.3} m^2",
@@ -137,6 +181,28 @@ pub fn robot(a: RobotArgs) -> anyhow::Result<ExitCode> {
             out,
             "    {:<22} head area {:.3} m^2",
             links[h.link.0].name, h.area_m2
+        )?;
+    }
+    for s in robot.control_surfaces() {
+        writeln!(
+            out,
+            "    {:<22} control surface area {:.4} m^2, lift slope {:.3}/rad at [{:.3}, {:.3}, {:.3}] m",
+            robot.joints()[s.joint.0].name,
+            s.area_m2,
+            s.lift_slope_per_rad,
+            s.centre_m.x,
+            s.centre_m.y,
+            s.centre_m.z
+        )?;
+    }
+    if let Some(p) = robot.propeller() {
+        writeln!(
+            out,
+            "    {:<22} propeller {:.3} m, {:.0} rpm (at most {:.0})",
+            robot.joints()[p.joint.0].name,
+            p.diameter_m,
+            p.rate_rad_s * rpm,
+            p.max_rate_rad_s * rpm
         )?;
     }
     out.flush()?;

@@ -1275,3 +1275,62 @@ fn settings_the_pattern_does_not_use_are_named() {
     );
     assert!(!err.contains("--head-deg"), "{err}");
 }
+
+/// The command: the REMUS 100's turning circle from its files, at the default
+/// step, and `robot` printing Fossen's mass, inertia and added mass.
+#[test]
+fn the_remus_turns_to_starboard_with_its_rudder_and_prints_fossens_masses() {
+    let robot = "../../robots/remus100.urdf";
+    let v = json(&[
+        "simulate",
+        "--robot",
+        robot,
+        "--hold",
+        "rudder=10",
+        "--six-dof",
+        "--json",
+    ]);
+    assert_eq!(v["model"], "remus100-fossen");
+    let yaw = v["yaw_rate_rad_s"].as_f64().unwrap();
+    let radius = v["radius_m"].as_f64().unwrap();
+    // Fossen's simulator: 0.1029 rad/s to starboard on 24.58 m (reference/remus100-fossen.toml).
+    assert!((yaw + 0.1029).abs() < 0.002, "{v}");
+    assert!((radius - 24.58).abs() < 0.5, "{v}");
+    assert!(
+        (v["speed_m_s"].as_f64().unwrap() - 2.528).abs() < 0.01,
+        "{v}"
+    );
+    assert!(
+        (v["time_to_90_deg_s"].as_f64().unwrap() - 17.05).abs() < 0.2,
+        "{v}"
+    );
+    assert!(
+        (v["tactical_diameter_m"].as_f64().unwrap() - 49.0).abs() < 0.5,
+        "{v}"
+    );
+    // The propeller alone, no rudder: straight.
+    let v = json(&[
+        "simulate",
+        "--robot",
+        robot,
+        "--six-dof",
+        "--duration",
+        "60",
+        "--json",
+    ]);
+    assert!(
+        v["radius_m"].is_null() || v["radius_m"].as_f64().unwrap() > 1e3,
+        "{v}"
+    );
+    let (code, out, err) = tursiops(&["robot", "--robot", robot]);
+    assert_eq!(code, 0, "{err}");
+    for want in [
+        "mass              31.029 kg",
+        "Ixx 0.112  Iyy 4.028  Izz 4.028",
+        "surge 0.839 sway 29.438 heave 29.438 kg; roll 0.034 pitch 3.426 yaw 3.426",
+        "about [0.0000, 0.0000, 0.0200] m; Munk terms in pitch and yaw dropped",
+        "propeller 0.140 m, 1525 rpm",
+    ] {
+        assert!(out.contains(want), "{want:?} not in\n{out}");
+    }
+}

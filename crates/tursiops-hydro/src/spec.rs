@@ -777,7 +777,7 @@ impl ModelSpec {
                             ("frontal_drag_coefficient", b.frontal_drag_coefficient),
                         ],
                     )?;
-                    if !(b.planform_fraction > 0.0) {
+                    if b.planform_fraction <= 0.0 {
                         return Err(self.invalid(
                             &format!("component[{i}].planform_fraction"),
                             b.planform_fraction,

@@ -33,6 +33,14 @@ impl<'a, M: ForceModel + ?Sized, G: JointTrajectory + Clone> RapierSimulator<'a,
             tank.validate()?;
             tank.holds(robot, start)?;
         }
+        let a = robot.added_mass();
+        if a.centre_m != tursiops_robot::Vec3::zeros() || a.zero_munk_terms {
+            return Err(DynamicsError::InvalidValue {
+                key: "added_mass".into(),
+                value: tursiops_robot::shown_text(robot.name()),
+                reason: "the rapier backend takes a diagonal added mass about the centre of mass with every Kirchhoff term; this robot's is about another point or drops the Munk terms (use a native integrator)".into(),
+            });
+        }
         Self::build(robot, model, gait, options, start, 0.0)
     }
 

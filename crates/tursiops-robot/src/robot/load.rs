@@ -192,6 +192,26 @@ fn added_mass(hp: &Path, a: &AddedMassSpec, rho: f64) -> Result<AddedMass, Robot
     })
 }
 
+/// `path` with each `dir/..` pair removed, as written (no file system access):
+/// `robots/../models/x.toml` is `models/x.toml`.
+fn lexical(path: &Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component<'_>> = Vec::new();
+    for c in path.components() {
+        match (c, out.last()) {
+            (Component::ParentDir, Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            (Component::CurDir, Some(_)) => {}
+            _ => out.push(c),
+        }
+    }
+    if out.is_empty() {
+        return std::path::PathBuf::from(".");
+    }
+    out.iter().collect()
+}
+
 /// A joint named by a hydro-file key, with the kind the key needs.
 fn named_joint(
     hp: &Path,
@@ -623,7 +643,7 @@ impl Robot {
                     reason: "must name a model file (relative to this one)".into(),
                 });
             }
-            Some(m) => Some(hp.parent().unwrap_or(Path::new(".")).join(m)),
+            Some(m) => Some(lexical(&hp.parent().unwrap_or(Path::new(".")).join(m))),
         };
         let mut robot = Robot {
             name: robot_name,
