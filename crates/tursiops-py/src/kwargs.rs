@@ -29,10 +29,14 @@ enum Field {
     Tank,
     InitialTwist,
     Record,
+    /// Joints held at angles, deg.
+    Hold,
+    /// Joints held turning, rpm.
+    HoldRpm,
 }
 
 /// Every keyword the simulating functions take: its name, what it sets, its help.
-const KEYWORDS: [(&str, Field, &str); 28] = [
+const KEYWORDS: [(&str, Field, &str); 30] = [
     (
         "robot",
         Field::Robot,
@@ -169,6 +173,16 @@ const KEYWORDS: [(&str, Field, &str); 28] = [
         "controller calls per second (default 50)",
     ),
     (
+        "hold",
+        Field::Hold,
+        "joints held from the start at angles: {name: deg} (for the REMUS 100, {\"rudder\": 10})",
+    ),
+    (
+        "hold_rpm",
+        Field::HoldRpm,
+        "continuous joints held turning: {name: rpm} (a propeller)",
+    ),
+    (
         "record",
         Field::Record,
         "trajectory columns beyond the path: \"attitude\", \"joints\", \"forces\"",
@@ -187,6 +201,7 @@ fn keyword_of(key: &str) -> Option<&'static str> {
         Field::Gait(g) | Field::Number(g) if *g == field => Some(*k),
         Field::Tank if field == "tank" || field == "tank_size_m" => Some(*k),
         Field::InitialTwist if field == "initial_twist" => Some(*k),
+        Field::Hold if field == "holds" => Some(*k),
         Field::SixDof if field == "dynamics" => Some(*k),
         Field::Pattern if field == "pattern" => Some(*k),
         Field::Direction if field == "direction" => Some(*k),
@@ -388,6 +403,23 @@ pub fn spec_of(
                 });
             }
             Field::InitialTwist => spec.initial_twist = numbers::<6>(&key, &v)?,
+            Field::Hold | Field::HoldRpm => {
+                let dict = v.cast::<pyo3::types::PyDict>().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "{key}: expected a dict of joint names to numbers, got {v}"
+                    ))
+                })?;
+                for (name, value) in dict.iter() {
+                    let joint = text(&key, &name)?;
+                    let value = number(&format!("{key}[{joint:?}]"), &value)?;
+                    let rpm = matches!(field, Field::HoldRpm);
+                    spec.holds.push(tursiops::spec::HoldSpec {
+                        joint,
+                        angle_deg: (!rpm).then_some(value),
+                        rate_rpm: rpm.then_some(value),
+                    });
+                }
+            }
             Field::Record => {
                 if v.is_instance_of::<PyString>() {
                     return Err(PyTypeError::new_err(format!(

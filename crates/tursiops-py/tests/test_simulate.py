@@ -36,6 +36,25 @@ def test_every_keyword_is_a_cli_option_and_numbers_round_trip(cli_json):
     assert tursiops.simulate(**kw) == cli_json(*args)
 
 
+def test_a_held_rudder_turns_the_remus_as_the_cli_does(cli_json):
+    from conftest import ROOT
+
+    remus = str(ROOT / "robots" / "remus100.urdf")
+    py = tursiops.simulate(robot=remus, hold={"rudder": 10}, six_dof=True, dt=0.01, duration=120)
+    assert py == cli_json("simulate", "--robot", remus, "--hold", "rudder=10", "--six-dof",
+                          "--dt", "0.01", "--duration", "120", "--json")
+    assert py["model"] == "remus100-fossen"
+    assert py["yaw_rate_rad_s"] < -0.1  # trailing edge to starboard: a right turn
+    assert py["time_to_90_deg_s"] > 10 and py["tactical_diameter_m"] > 40
+    slow = tursiops.simulate(robot=remus, hold={"rudder": 10}, hold_rpm={"propeller": 1000},
+                             six_dof=True, dt=0.01, duration=120)
+    assert slow["speed_m_s"] < py["speed_m_s"]
+    with pytest.raises(ValueError, match="outside the joint's limits"):
+        tursiops.simulate(robot=remus, hold={"rudder": 20}, six_dof=True, dt=0.01, duration=5)
+    with pytest.raises(TypeError, match="dict"):
+        tursiops.simulate(robot=remus, hold=10)
+
+
 def test_heading_control_record_matches_the_cli(cli_json):
     py = tursiops.simulate(heading_deg=60, duration=30)
     assert py == cli_json("simulate", "--heading-deg", "60", "--duration", "30", "--json")

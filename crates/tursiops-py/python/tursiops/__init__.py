@@ -117,6 +117,8 @@ class Case(TypedDict, total=False):
     initial_twist: Sequence[float]
     heading_deg: float
     control_rate: float
+    hold: Mapping[str, float]
+    hold_rpm: Mapping[str, float]
     record: Sequence[str]
 
 
@@ -134,6 +136,8 @@ class RunSummary(TypedDict):
     radius_bl: Optional[float]
     speed_m_s: float
     surge_m_s: float
+    time_to_90_deg_s: Optional[float]
+    tactical_diameter_m: Optional[float]
     settled: bool
     transient_s: float
     cycles: int
