@@ -29,7 +29,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "rudder", "yaw rad/s", "radius m", "speed", "pitch", "t90 s", "tactical m"
     );
     for turn in turns {
-        let value = |key: &str| turn.get(key).and_then(toml::Value::as_float).unwrap_or(f64::NAN);
+        let value = |key: &str| {
+            turn.get(key)
+                .and_then(toml::Value::as_float)
+                .unwrap_or(f64::NAN)
+        };
         let deg = value("rudder_deg");
         let sim = Simulation::new(robot.clone(), Box::new(model.build(&robot)?))
             .hold(rudder, JointHold::Angle(deg.to_radians()))

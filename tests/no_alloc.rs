@@ -119,3 +119,31 @@ fn the_controlled_step_loop_allocates_nothing() {
         assert!(control.fins_turning().is_some(), "the fins took part");
     }
 }
+
+/// A vehicle from its files: the REMUS 100 with its rudder held, its propeller turning,
+/// Fossen's Munk truncation and every vehicle component, 6-DOF.
+#[test]
+fn the_remus_step_loop_allocates_nothing() {
+    let robot = Robot::load("robots/remus100.urdf").unwrap();
+    let model = ModelSpec::load(robot.model_path().unwrap())
+        .unwrap()
+        .build(&robot)
+        .unwrap();
+    let rudder = robot.joint_id("rudder").unwrap();
+    let sim = tursiops::Simulation::new(robot, Box::new(model))
+        .hold(rudder, tursiops::JointHold::Angle(0.1))
+        .dynamics(DynamicsOptions {
+            planar: false,
+            ..DynamicsOptions::default()
+        })
+        .dt_s(0.01)
+        .duration_s(20.0);
+    let mut run = sim.start().unwrap();
+    run.step().unwrap(); // the held commands are taken at the first step
+    let n = allocations_during(|| while run.step().unwrap() {});
+    assert_eq!(n, 0, "the REMUS loop allocated");
+    assert!(
+        run.joints()[rudder.0].angle_rad > 0.099,
+        "the rudder got there"
+    );
+}
