@@ -105,9 +105,10 @@ pub mod work_precision;
 
 pub use error::Error;
 pub use simulation::{
-    ClipCounts, ComponentDerivatives, ComponentMean, DEFAULT_CONTROL_RATE_HZ, Explanation,
-    ForceColumn, JointHold, MAX_RECORDED_ROWS, MAX_STEPS, Record, RecordedRow, RowSink, Simulation,
-    SimulationResult, Stability, Stepper, Trajectory, pattern_gait, simulation_size,
+    ClipCounts, ComponentDerivatives, ComponentMean, DEFAULT_CONTROL_RATE_HZ, DEFAULT_TOLERANCE,
+    Explanation, ForceColumn, JointHold, MAX_RECORDED_ROWS, MAX_STEPS, Record, RecordedRow,
+    RowSink, Simulation, SimulationResult, Stability, Stepper, Trajectory, pattern_gait,
+    simulation_size,
 };
 
 pub use tursiops_dynamics as dynamics;

@@ -156,8 +156,17 @@ pub struct SimulationSpec {
     pub atol: f64,
     /// Simulated duration, s (default 300).
     pub duration_s: f64,
-    /// Fixed time step, s (default 0.001).
-    pub dt_s: f64,
+    /// Fixed time step, s. `None` (the default) takes the largest RK4 or Euler step a
+    /// step-halving check accepts for `tolerance` (see [`Simulation::tolerance`]); a
+    /// closed-loop run (`heading_deg`) then takes 1 ms.
+    pub dt_s: Option<f64>,
+    /// Relative error of the turning metrics to aim for (default
+    /// [`DEFAULT_TOLERANCE`](crate::DEFAULT_TOLERANCE), 1e-4): it picks the step when
+    /// `dt_s` is `None` and tells when a run has settled.
+    pub tolerance: f64,
+    /// Integrate the whole duration instead of stopping once the metrics have settled to
+    /// the tolerance (see [`Simulation::full_duration`]).
+    pub full_duration: bool,
     /// Full 6-DOF motion instead of the paper's planar surge-sway-yaw model (eq. 50).
     pub six_dof: bool,
     /// The Munk moment in the rotational equations (default on; off is the paper's
@@ -203,7 +212,9 @@ impl Default for SimulationSpec {
             rtol: 1e-8,
             atol: 1e-10,
             duration_s: 300.0,
-            dt_s: 0.001,
+            dt_s: None,
+            tolerance: crate::DEFAULT_TOLERANCE,
+            full_duration: false,
             six_dof: false,
             munk_moment: true,
             initial_twist: [0.0; 6],
@@ -231,6 +242,9 @@ pub struct LoadedSpec {
     /// The files read (robot, model, gait), which a program should never write over.
     pub files: Vec<PathBuf>,
 }
+
+/// The step of a closed-loop run when the spec fixes none, s.
+pub const CLOSED_LOOP_DT_S: f64 = 1e-3;
 
 /// An invalid value of a spec field.
 fn invalid(key: &str, v: f64, reason: &str) -> Error {
@@ -287,12 +301,21 @@ impl SimulationSpec {
     /// A positive duration and step, the step at most the duration, positive tolerances.
     fn check_numbers(&self) -> Result<(), Error> {
         let duration_s = positive("duration_s", self.duration_s)?;
-        let dt_s = positive("dt_s", self.dt_s)?;
-        if dt_s > duration_s {
+        if let Some(dt_s) = self.dt_s {
+            let dt_s = positive("dt_s", dt_s)?;
+            if dt_s > duration_s {
+                return Err(invalid(
+                    "dt_s",
+                    dt_s,
+                    &format!("longer than duration_s {}", shown_number(duration_s)),
+                ));
+            }
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(invalid(
-                "dt_s",
-                dt_s,
-                &format!("longer than duration_s {}", shown_number(duration_s)),
+                "tolerance",
+                self.tolerance,
+                "must be between 0 and 1",
             ));
         }
         positive("rtol", self.rtol)?;
@@ -473,8 +496,9 @@ impl LoadedSpec {
             transient_s: m.transient_s,
             cycles: m.cycles,
             period_s: result.period_s,
-            duration_s: self.spec.duration_s,
-            dt_s: self.spec.dt_s,
+            duration_s: result.duration_s,
+            dt_s: result.step_s,
+            estimated_error: result.estimated_error,
             kinetic_energy_start_j: result.kinetic_energy_start_j,
             kinetic_energy_end_j: result.kinetic_energy_end_j,
         }
@@ -493,8 +517,8 @@ impl LoadedSpec {
             pectoral_frequency_hz: self.gait.params.pectoral_frequency_hz,
             speed_m_s: m.speed_m_s,
             surge_m_s: m.surge_m_s,
-            duration_s: self.spec.duration_s,
-            dt_s: self.spec.dt_s,
+            duration_s: result.duration_s,
+            dt_s: result.step_s,
             kinetic_energy_start_j: result.kinetic_energy_start_j,
             kinetic_energy_end_j: result.kinetic_energy_end_j,
             heading_target_deg: heading_deg,
@@ -529,10 +553,28 @@ impl LoadedSpec {
     /// # Errors
     /// As [`Simulation::run`].
     pub fn run(&self, record: crate::Record) -> Result<Outcome, Error> {
+        self.run_as(record, false)
+    }
+
+    /// Runs the spec as a trajectory output does (`simulate --out`): the whole duration
+    /// on the stepping grid ([`Simulation::step_s`], rows at 100 Hz), the gait open loop
+    /// or under the heading controller.
+    ///
+    /// # Errors
+    /// As [`Simulation::run`].
+    pub fn run_trajectory(&self, record: crate::Record) -> Result<Outcome, Error> {
+        self.run_as(record, true)
+    }
+
+    fn run_as(&self, record: crate::Record, stepping: bool) -> Result<Outcome, Error> {
         let sim = self.simulation()?.record(record);
         match self.spec.heading_deg {
             None => {
-                let result = sim.run()?;
+                let result = if stepping {
+                    sim.run_controlled(&mut ())?
+                } else {
+                    sim.run()?
+                };
                 Ok(Outcome {
                     summary: Summary::Open(self.summary(&self.gait.params, &result)),
                     result,
@@ -576,9 +618,20 @@ impl LoadedSpec {
             })
             .initial_twist(s.initial_twist)
             .duration_s(s.duration_s)
-            .dt_s(s.dt_s)
+            .tolerance(s.tolerance)
             .control_rate_hz(s.control_rate_hz);
-        let mut sim = sim;
+        // A fixed step records its rows at 100 Hz (every step, for a step of 10 ms or more).
+        let fixed = |sim: Simulation, dt: f64| {
+            sim.dt_s(dt)
+                .record_every(((0.01 / dt).round() as usize).max(1))
+        };
+        let mut sim = match (s.dt_s, s.heading_deg) {
+            (Some(dt), _) => fixed(sim, dt),
+            // A controller's interval is a whole number of steps: the 1 ms it was tuned at.
+            (None, Some(_)) => fixed(sim, CLOSED_LOOP_DT_S),
+            (None, None) => sim,
+        }
+        .full_duration(s.full_duration);
         for (joint, hold) in self.holds()? {
             sim = sim.hold(joint, hold);
         }
@@ -773,10 +826,13 @@ pub struct RunSummary {
     pub cycles: usize,
     /// The gait's cycle, s.
     pub period_s: f64,
-    /// Simulated duration, s.
+    /// Simulated duration, s: the whole, or less for a run stopped once settled.
     pub duration_s: f64,
-    /// Time step, s.
+    /// Time step taken, s.
     pub dt_s: f64,
+    /// The relative error of the turning metrics estimated by step halving; `None` for
+    /// a fixed step.
+    pub estimated_error: Option<f64>,
     /// Kinetic energy at the start, J.
     pub kinetic_energy_start_j: f64,
     /// Kinetic energy at the end, J.
@@ -834,10 +890,10 @@ pub struct FailedRun {
     pub pectoral_frequency_hz: f64,
     /// Head offset, deg.
     pub head_offset_deg: f64,
-    /// Simulated duration, s.
+    /// The duration asked for, s.
     pub duration_s: f64,
-    /// Time step, s.
-    pub dt_s: f64,
+    /// The fixed time step, s; `None` for a step chosen by the tolerance.
+    pub dt_s: Option<f64>,
     /// Why it failed, one line.
     pub error: String,
 }

@@ -312,10 +312,71 @@ pub struct SimulationResult {
     pub evaluations: u64,
     /// Joint commands clipped to the joints' limits (none without a controller).
     pub clipped: ClipCounts,
+    /// The time step taken, s (Dormand-Prince: its output interval).
+    pub step_s: f64,
+    /// The duration simulated, s: the whole, or less when the run stopped once settled.
+    pub duration_s: f64,
+    /// Under a [`tolerance`](Simulation::tolerance): the relative error of the turning
+    /// metrics estimated by step halving; `None` for a fixed step.
+    pub estimated_error: Option<f64>,
 }
 
 /// The default control rate, Hz.
 pub const DEFAULT_CONTROL_RATE_HZ: f64 = 50.0;
+
+/// The relative error of the turning metrics the command line and the spec aim for.
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
+
+/// A tolerance run's first step is the fastest period over this.
+const AUTO_STEPS_PER_PERIOD: f64 = 32.0;
+
+/// Its smallest step, s: below it the check stops halving.
+const MIN_AUTO_STEP_S: f64 = 1e-4;
+
+/// The window over which a run must have settled: at least ten gait cycles and 20 s,
+/// in whole cycles.
+pub(super) fn settle_window_s(period_s: f64) -> f64 {
+    (20.0 / period_s).ceil().max(10.0) * period_s
+}
+
+/// The largest relative change between two runs' turning metrics: the yaw rate (on the
+/// scale of the speed over the body length at least, so that a straight run's zero is
+/// not divided by), the speed and surge, and the radius of a turn.
+fn metrics_change(a: &TurningMetrics, b: &TurningMetrics, robot: &Robot) -> f64 {
+    let length = robot.body_length_m();
+    let speed = b
+        .speed_m_s
+        .abs()
+        .max(tursiops_metrics::MIN_SWIMMING_SPEED_M_S);
+    let mut change =
+        (a.yaw_rate_rad_s - b.yaw_rate_rad_s).abs() / b.yaw_rate_rad_s.abs().max(speed / length);
+    change = change.max((a.speed_m_s - b.speed_m_s).abs() / speed);
+    change = change.max((a.surge_m_s - b.surge_m_s).abs() / speed);
+    if a.radius_m.is_finite() && b.radius_m.is_finite() {
+        change = change.max((a.radius_m - b.radius_m).abs() / b.radius_m);
+    } else if a.radius_m.is_finite() != b.radius_m.is_finite() {
+        // One straight, one turning: only a small turn can be either.
+        change = change.max((a.yaw_rate_rad_s - b.yaw_rate_rad_s).abs() / (speed / length));
+    }
+    change
+}
+
+/// A time step and how often its rows are recorded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Grid {
+    pub dt_s: f64,
+    pub record_every: usize,
+}
+
+impl Grid {
+    /// `dt_s` recorded at 100 Hz or every step, whichever is finer.
+    fn auto(dt_s: f64) -> Grid {
+        Grid {
+            dt_s,
+            record_every: ((0.01 / dt_s).floor() as usize).max(1),
+        }
+    }
+}
 
 /// Counts the evaluations of the system it wraps.
 struct Counted<'a, S: OdeSystem + ?Sized> {
@@ -362,6 +423,12 @@ pub struct Simulation {
     holds: Vec<(JointId, JointHold)>,
     duration_s: f64,
     dt_s: f64,
+    /// Whether `run` picks the step itself, by step halving to `tolerance`.
+    auto_step: bool,
+    /// Relative error of the turning metrics the run aims for.
+    tolerance: f64,
+    /// Whether `run` stops once the metrics have settled to `tolerance`.
+    stop_when_settled: bool,
     integrator: IntegratorKind,
     dynamics: DynamicsOptions,
     initial_twist: [f64; 6],
@@ -399,6 +466,9 @@ impl Simulation {
             holds: Vec::new(),
             duration_s: 300.0,
             dt_s: 1e-3,
+            auto_step: false,
+            tolerance: DEFAULT_TOLERANCE,
+            stop_when_settled: false,
             integrator: IntegratorKind::Rk4,
             dynamics: DynamicsOptions {
                 munk_moment: true,
@@ -452,10 +522,53 @@ impl Simulation {
         self
     }
 
-    /// Fixed time step, s (default 0.001).
+    /// Fixed time step, s (default 0.001), in place of a step chosen for a
+    /// [`tolerance`](Simulation::tolerance) (the last of the two called decides).
     #[must_use]
     pub fn dt_s(mut self, dt: f64) -> Simulation {
         self.dt_s = dt;
+        self.auto_step = false;
+        self
+    }
+
+    /// Aim the turning metrics of [`run`](Simulation::run) at a relative error of `tol`
+    /// (the CLI's default is [`DEFAULT_TOLERANCE`]): `run` takes the largest step a
+    /// step-halving check accepts (RK4's and Euler's error estimated by Richardson from
+    /// the metrics at `dt` and `dt/2`, starting from a 32nd of the gait's fastest period)
+    /// and stops once the metrics have settled to `tol` over whole cycles (see
+    /// [`full_duration`](Simulation::full_duration)), the duration its most. The result
+    /// says which step it took and the error it estimated. Dormand-Prince takes its own
+    /// steps and is run once; a [`Stepper`] (closed loop, streamed output) takes
+    /// [`step_s`](Simulation::step_s) unchecked, or a fixed step from
+    /// [`dt_s`](Simulation::dt_s).
+    ///
+    /// ```
+    /// use tursiops::{GaitParams, Pattern, Simulation};
+    /// let sim = Simulation::dolphin()?
+    ///     .gait(GaitParams { pattern: Pattern::HeadOffset, head_offset_rad: 0.5, ..GaitParams::default() })
+    ///     .tolerance(1e-4);
+    /// let r = sim.run()?;
+    /// assert!(r.step_s > 0.01 && r.estimated_error.unwrap() <= 1e-4);
+    /// assert!(r.duration_s < 300.0); // stopped once settled
+    /// # Ok::<(), tursiops::Error>(())
+    /// ```
+    #[must_use]
+    pub fn tolerance(mut self, tol: f64) -> Simulation {
+        self.tolerance = tol;
+        self.auto_step = true;
+        self.stop_when_settled = true;
+        self
+    }
+
+    /// Whether [`run`](Simulation::run) integrates the whole duration (`true`, the
+    /// default of [`new`](Simulation::new)) or stops once the turning metrics have settled
+    /// to the tolerance: the mean yaw rate and speed of two successive windows of at
+    /// least ten gait cycles and 20 s differ by at most the tolerance (and a turn has gone
+    /// half round, for its tactical diameter, or never will within the duration). A
+    /// stopped run averages its metrics over its last window.
+    #[must_use]
+    pub fn full_duration(mut self, full: bool) -> Simulation {
+        self.stop_when_settled = !full;
         self
     }
 
@@ -598,7 +711,52 @@ impl Simulation {
     /// Runs the simulation and computes the turning metrics: [`start`](Simulation::start)
     /// and [`Stepper::step`] to the end, every joint on the gait.
     pub fn run(&self) -> Result<SimulationResult, Error> {
-        self.run_controlled(&mut ())
+        if !self.auto_step {
+            return self.run_on(self.grid());
+        }
+        let order = match self.integrator {
+            IntegratorKind::Rk4 => 4,
+            IntegratorKind::Euler | IntegratorKind::Rapier => 1,
+            // Dormand-Prince controls its own error: one run on the output grid.
+            IntegratorKind::Dopri5 { .. } => return self.run_on(self.grid()),
+        };
+        // Step halving: Richardson's estimate of the finer run's error is the change of
+        // the metrics over 2^p - 1.
+        let mut dt = self.fastest_period_s()? / AUTO_STEPS_PER_PERIOD;
+        let mut coarse = self.run_on(Grid::auto(dt))?;
+        loop {
+            let mut fine = self.run_on(Grid::auto(dt / 2.0))?;
+            let error = metrics_change(&coarse.metrics, &fine.metrics, &self.robot)
+                / (f64::powi(2.0, order) - 1.0);
+            if error <= self.tolerance || dt / 2.0 <= MIN_AUTO_STEP_S {
+                fine.estimated_error = Some(error);
+                return Ok(fine);
+            }
+            dt /= 2.0;
+            coarse = fine;
+        }
+    }
+
+    /// One open-loop run on `grid`, stopped once settled where the simulation says so.
+    fn run_on(&self, grid: Grid) -> Result<SimulationResult, Error> {
+        let mut run = self.start_impl(None::<tursiops_dynamics::Rk4>, grid)?;
+        if !self.stop_when_settled {
+            run.run(&mut ())?;
+            return run.finish();
+        }
+        let window = settle_window_s(run.period_s());
+        let mut next = 2.0 * window;
+        while !run.is_finished() {
+            run.control(&mut ())?;
+            run.step()?;
+            if run.time_s() >= next && !run.is_finished() {
+                next = run.time_s() + window / 4.0;
+                if run.settled(window, self.tolerance, self.duration_s) {
+                    return run.finish_settled(window);
+                }
+            }
+        }
+        run.finish()
     }
 
     /// Runs the simulation with a user's fixed-step [`Integrator`] at the simulation's
@@ -629,10 +787,32 @@ impl Simulation {
         run.finish()
     }
 
-    /// The fixed time step, s (for adaptive methods, the output interval's unit).
+    /// The time step a [`Stepper`] takes, s (for adaptive methods, the output interval's
+    /// unit): the fixed step, or under a [`tolerance`](Simulation::tolerance) the largest
+    /// step of at most a 64th of the gait's fastest period that divides 0.01 s (rows are
+    /// recorded at 100 Hz).
     #[must_use]
     pub fn step_s(&self) -> f64 {
-        self.dt_s
+        self.grid().dt_s
+    }
+
+    /// The grid a [`Stepper`] runs on: the fixed step and its recording interval, or (a
+    /// tolerance) at most a 64th of the fastest period, recorded at 100 Hz.
+    pub(super) fn grid(&self) -> Grid {
+        if self.auto_step {
+            // At most a 64th of the fastest period, on the 100 Hz grid of recorded rows.
+            let p = self.fastest_period_s().unwrap_or(1.0);
+            let k = (0.01 / (p / (2.0 * AUTO_STEPS_PER_PERIOD))).ceil().max(1.0);
+            Grid {
+                dt_s: 0.01 / k,
+                record_every: k as usize,
+            }
+        } else {
+            Grid {
+                dt_s: self.dt_s,
+                record_every: self.record_every,
+            }
+        }
     }
 
     /// The checks every run makes before its first step, which the CLI makes too: the
@@ -643,12 +823,25 @@ impl Simulation {
     /// # Errors
     /// [`Error::InvalidValue`] naming the setting and its value.
     pub fn check(&self) -> Result<(), Error> {
+        self.check_grid(self.grid())
+    }
+
+    fn check_grid(&self, grid: Grid) -> Result<(), Error> {
         let invalid = |key: &str, v: f64, reason: String| Error::InvalidValue {
             key: key.into(),
             value: shown(v),
             reason,
         };
-        simulation_size(self.duration_s, self.dt_s, self.record_every)?;
+        if self.auto_step
+            && !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0)
+        {
+            return Err(invalid(
+                "tolerance",
+                self.tolerance,
+                "must be between 0 and 1".into(),
+            ));
+        }
+        simulation_size(self.duration_s, grid.dt_s, grid.record_every)?;
         for (i, v) in self.initial_twist.iter().enumerate() {
             if !v.is_finite() {
                 return Err(invalid(
@@ -710,10 +903,10 @@ impl Simulation {
         if !matches!(self.integrator, IntegratorKind::Dopri5 { .. }) {
             let fastest = self.fastest_period_s()?;
             let limit = fastest / 8.0;
-            if self.dt_s > limit {
+            if grid.dt_s > limit {
                 return Err(invalid(
                     "dt_s",
-                    self.dt_s,
+                    grid.dt_s,
                     format!(
                         "too coarse for the gait: at most {limit:.4} s (an eighth of the fastest period, {fastest:.4} s)"
                     ),
@@ -738,8 +931,8 @@ impl Simulation {
     }
 
     /// The control interval in time steps (at least one).
-    fn control_every(&self) -> Result<usize, Error> {
-        let every = (1.0 / (self.control_rate_hz * self.dt_s)).round();
+    fn control_every(&self, dt_s: f64) -> Result<usize, Error> {
+        let every = (1.0 / (self.control_rate_hz * dt_s)).round();
         Ok(if every.is_finite() && every >= 1.0 {
             // At most the whole run: a slower rate is one interval.
             every.min(MAX_STEPS as f64) as usize

@@ -10,7 +10,7 @@ use tursiops_metrics::{MetricsOptions, Path2, turning_metrics};
 use tursiops_robot::{JointId, JointMotion, JointTrajectory, Kinematics, Vec3};
 
 use super::{
-    Counted, ForceColumn, Record, Simulation, SimulationResult, Trajectory, simulation_size,
+    Counted, ForceColumn, Grid, Record, Simulation, SimulationResult, Trajectory, simulation_size,
 };
 use crate::control::{Commands, ControlInput, Controller, Drive, JointCommand, Pending};
 use crate::error::Error;
@@ -87,6 +87,8 @@ pub struct Stepper<'a, I: Integrator = Rk4> {
     clipped: ClipCounts,
     /// The output interval of Dormand-Prince, s (`dt * every`).
     dt_out: f64,
+    /// The time step, s.
+    dt_s: f64,
 }
 
 impl Simulation {
@@ -96,7 +98,7 @@ impl Simulation {
     /// The same as [`run`](Simulation::run) before its first step: a setting out of
     /// range, a gait the robot cannot follow, a mass matrix that is not positive definite.
     pub fn start(&self) -> Result<Stepper<'_>, Error> {
-        self.start_impl(None::<Rk4>)
+        self.start_impl(None::<Rk4>, self.grid())
     }
 
     /// [`start`](Simulation::start) with a user's fixed-step [`Integrator`] at the
@@ -105,19 +107,23 @@ impl Simulation {
     /// # Errors
     /// As [`start`](Simulation::start).
     pub fn start_with<I: Integrator>(&self, integrator: I) -> Result<Stepper<'_, I>, Error> {
-        self.start_impl(Some(integrator))
+        self.start_impl(Some(integrator), self.grid())
     }
 
-    fn start_impl<I: Integrator>(&self, custom: Option<I>) -> Result<Stepper<'_, I>, Error> {
-        self.check()?;
-        let (steps, rows) = simulation_size(self.duration_s, self.dt_s, self.record_every)?;
-        let control_every = self.control_every()?;
+    pub(super) fn start_impl<I: Integrator>(
+        &self,
+        custom: Option<I>,
+        grid: Grid,
+    ) -> Result<Stepper<'_, I>, Error> {
+        self.check_grid(grid)?;
+        let (steps, rows) = simulation_size(self.duration_s, grid.dt_s, grid.record_every)?;
+        let control_every = self.control_every(grid.dt_s)?;
         let base = self.base_gait()?;
         let drive = Drive::new(&self.robot, base);
         let dynamics = BodyDynamics::from_robot(&self.robot, self.dynamics)?;
         let start = self.initial_state()?;
         let backend = match (custom, self.integrator) {
-            (None, IntegratorKind::Rapier) => self.rapier_backend(drive, &start)?,
+            (None, IntegratorKind::Rapier) => self.rapier_backend(drive, &start, grid.dt_s)?,
             (custom, kind) => {
                 let method = match (custom, kind) {
                     (Some(i), _) => Method::Custom(i),
@@ -129,7 +135,7 @@ impl Simulation {
                             ..Dopri5::default()
                         };
                         let run =
-                            dopri.start(0.0, self.dt_s * self.record_every as f64, &start.0)?;
+                            dopri.start(0.0, grid.dt_s * grid.record_every as f64, &start.0)?;
                         Method::Dopri { dopri, run }
                     }
                     (None, _) => Method::Rk4,
@@ -159,7 +165,7 @@ impl Simulation {
                 // fails early never held its whole size.
                 trajectory: Trajectory::with_capacity(rows.min(1 << 16), self.record, n_joints),
                 options: self.record,
-                every: self.record_every,
+                every: grid.record_every,
                 steps,
                 dynamics,
                 motions: vec![JointMotion::default(); n_joints],
@@ -170,7 +176,8 @@ impl Simulation {
             },
             evaluations: 0,
             clipped: ClipCounts::default(),
-            dt_out: self.dt_s * self.record_every as f64,
+            dt_out: grid.dt_s * grid.record_every as f64,
+            dt_s: grid.dt_s,
         };
         stepper.sample_joints();
         stepper.record_start();
@@ -182,9 +189,10 @@ impl Simulation {
         &'a self,
         drive: Drive<'a>,
         start: &State,
+        dt_s: f64,
     ) -> Result<Backend<'a, I>, Error> {
         let options = tursiops_rapier::RapierOptions {
-            dt_s: self.dt_s,
+            dt_s,
             planar: self.dynamics.planar,
             munk_moment: self.dynamics.munk_moment,
             tank: self.tank,
@@ -200,6 +208,7 @@ impl Simulation {
         &'a self,
         _drive: Drive<'a>,
         _start: &State,
+        _dt_s: f64,
     ) -> Result<Backend<'a, I>, Error> {
         Err(Error::InvalidValue {
             key: "integrator".into(),
@@ -229,7 +238,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
     /// Simulation time, s.
     #[must_use]
     pub fn time_s(&self) -> f64 {
-        self.n as f64 * self.sim.dt_s
+        self.n as f64 * self.dt_s
     }
 
     /// Whether the run has reached its duration.
@@ -482,7 +491,55 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             return Err(Error::Output { t_s, source });
         }
         let traj = std::mem::take(&mut self.recorder.trajectory);
-        self.result_of(traj)
+        self.result_of(traj, self.sim.metrics_window_s)
+    }
+
+    /// The result of a run stopped once settled: its metrics over the last `window_s`
+    /// (unless the simulation fixes its own window).
+    pub(super) fn finish_settled(mut self, window_s: f64) -> Result<SimulationResult, Error> {
+        if let Some((t_s, source)) = self.recorder.sink_error.take() {
+            return Err(Error::Output { t_s, source });
+        }
+        let traj = std::mem::take(&mut self.recorder.trajectory);
+        self.result_of(traj, Some(self.sim.metrics_window_s.unwrap_or(window_s)))
+    }
+
+    /// Whether the run so far has settled to `tolerance` over two windows of `window_s`
+    /// (see `tursiops_metrics::settled_to`), and has turned half round or will not within
+    /// `duration_s` (its tactical diameter is then what a full run would report).
+    pub(super) fn settled(&self, window_s: f64, tolerance: f64, duration_s: f64) -> bool {
+        let t = &self.recorder.trajectory;
+        let path = Path2 {
+            t: &t.t_s,
+            x: &t.x_m,
+            y: &t.y_m,
+            yaw: Some(&t.yaw_rad),
+        };
+        if !tursiops_metrics::settled_to(&path, window_s, tolerance, self.sim.robot.body_length_m())
+        {
+            return false;
+        }
+        let wrap = |d: f64| {
+            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+        };
+        let turned: f64 = t
+            .yaw_rad
+            .windows(2)
+            .map(|w| wrap(w[1] - w[0]))
+            .sum::<f64>()
+            .abs();
+        if turned >= std::f64::consts::PI {
+            return true;
+        }
+        // The last window's rate carries it the rest of the way, or not.
+        let n = t.t_s.len();
+        let from = t.t_s.partition_point(|&s| s < t.t_s[n - 1] - window_s);
+        let recent: f64 = t.yaw_rad[from..]
+            .windows(2)
+            .map(|w| wrap(w[1] - w[0]))
+            .sum();
+        let rate = recent.abs() / (t.t_s[n - 1] - t.t_s[from]).max(f64::MIN_POSITIVE);
+        rate * (duration_s - self.time_s()) < std::f64::consts::PI - turned
     }
 
     /// What [`finish`](Stepper::finish) would return now, the run going on (a copy of
@@ -491,10 +548,14 @@ impl<'a, I: Integrator> Stepper<'a, I> {
     /// # Errors
     /// [`Error::Metrics`] when the path is too short for the metrics.
     pub fn result(&self) -> Result<SimulationResult, Error> {
-        self.result_of(self.recorder.trajectory.clone())
+        self.result_of(self.recorder.trajectory.clone(), self.sim.metrics_window_s)
     }
 
-    fn result_of(&self, traj: Trajectory) -> Result<SimulationResult, Error> {
+    fn result_of(
+        &self,
+        traj: Trajectory,
+        window_s: Option<f64>,
+    ) -> Result<SimulationResult, Error> {
         let final_state = State(self.y);
         let e0 = self.dynamics.kinetic_energy(
             &self.start.linear_velocity(),
@@ -513,7 +574,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
                 yaw: Some(&traj.yaw_rad),
             },
             &MetricsOptions {
-                window_s: self.sim.metrics_window_s,
+                window_s,
                 ..MetricsOptions::new(period, self.sim.robot.body_length_m())
             },
         )?;
@@ -536,6 +597,9 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             steps,
             evaluations,
             clipped: self.clipped,
+            step_s: self.dt_s,
+            duration_s: self.time_s(),
+            estimated_error: None,
         })
     }
 
@@ -550,7 +614,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             return Ok(());
         }
         let t = self.time_s();
-        let horizon = self.control_every as f64 * self.sim.dt_s;
+        let horizon = self.control_every as f64 * self.dt_s;
         #[cfg(feature = "rapier")]
         let first = !self.drive().commanded();
         let pending = &mut self.commands.pending;
@@ -600,7 +664,7 @@ impl<'a, I: Integrator> Stepper<'a, I> {
 
     /// Advances to grid step `end`, recording on the way.
     fn advance(&mut self, end: usize) -> Result<(), Error> {
-        let dt = self.sim.dt_s;
+        let dt = self.dt_s;
         let Stepper {
             sim,
             backend,

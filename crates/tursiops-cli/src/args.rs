@@ -418,14 +418,24 @@ pub struct GaitArgs {
         allow_negative_numbers = true
     )]
     pub duration_s: f64,
-    /// Fixed time step, s.
+    /// Fixed time step, s. Without it an open-loop run takes the largest RK4 (or Euler)
+    /// step that a step-halving check accepts for --tolerance, and a closed-loop one
+    /// 1 ms; `--dt 0.001 --full-duration` is the fixed 1 ms run over the whole duration.
+    #[arg(long = "dt", value_name = "S", allow_negative_numbers = true)]
+    pub dt_s: Option<f64>,
+    /// Relative error of the turning metrics to aim for: it picks the step (unless --dt)
+    /// and tells when a run has settled.
     #[arg(
-        long = "dt",
-        value_name = "S",
-        default_value_t = 0.001,
+        long = "tolerance",
+        value_name = "X",
+        default_value_t = tursiops::DEFAULT_TOLERANCE,
         allow_negative_numbers = true
     )]
-    pub dt_s: f64,
+    pub tolerance: f64,
+    /// Integrate the whole --duration instead of stopping once the turning metrics have
+    /// settled to --tolerance (a run with --out always does).
+    #[arg(long = "full-duration")]
+    pub full_duration: bool,
     /// Integrator.
     #[arg(long, value_enum, default_value_t = IntegratorArg::Rk4)]
     pub integrator: IntegratorArg,

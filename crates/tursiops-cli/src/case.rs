@@ -97,7 +97,8 @@ fn flag_error(e: GaitError) -> anyhow::Error {
 }
 
 /// The spec fields the flags set that are not gait keys, and their flags.
-const SPEC_FLAGS: [(&str, &str); 10] = [
+const SPEC_FLAGS: [(&str, &str); 11] = [
+    ("tolerance", "--tolerance"),
     ("holds", "--hold"),
     ("heading_deg", "--heading-deg"),
     ("duration_s", "--duration"),
@@ -141,6 +142,8 @@ impl GaitArgs {
             atol: self.atol,
             duration_s: self.duration_s,
             dt_s: self.dt_s,
+            tolerance: self.tolerance,
+            full_duration: self.full_duration,
             six_dof: self.six_dof,
             munk_moment: !self.no_munk,
             initial_twist: self.initial_twist.map_or([0.0; 6], |t| t.0),

@@ -90,8 +90,14 @@ impl Plan {
 /// Runs a case of [`simulate_case`], recording the `--record` columns.
 pub fn run_simulate(a: &SimulateArgs, case: &Case) -> anyhow::Result<Summary> {
     let mut plan = Plan::new(a, case)?;
-    let (sim, controller) = plan.parts();
-    let result = sim.run_controlled(controller)?;
+    let result = if plan.heading.is_some() {
+        let (sim, controller) = plan.parts();
+        sim.run_controlled(controller)?
+    } else {
+        // The open loop: the step the tolerance allows, stopped once settled (unless
+        // --dt, --full-duration).
+        plan.sim.run()?
+    };
     Ok(plan.simulated(case, &result))
 }
 

@@ -24,10 +24,12 @@
 
 mod circle;
 mod heading;
+mod settle;
 mod turning;
 
 pub use circle::{Circle, fit_circle};
 pub use heading::{HeadingResponse, heading_response};
+pub use settle::settled_to;
 pub use turning::{
     MIN_SWIMMING_SPEED_M_S, MetricsError, MetricsOptions, Path2, TurningMetrics, turning_metrics,
 };

@@ -31,12 +31,14 @@ enum Field {
     Record,
     /// Joints held at angles, deg.
     Hold,
+    /// Integrate the whole duration.
+    FullDuration,
     /// Joints held turning, rpm.
     HoldRpm,
 }
 
 /// Every keyword the simulating functions take: its name, what it sets, its help.
-const KEYWORDS: [(&str, Field, &str); 30] = [
+const KEYWORDS: [(&str, Field, &str); 32] = [
     (
         "robot",
         Field::Robot,
@@ -125,7 +127,17 @@ const KEYWORDS: [(&str, Field, &str); 30] = [
     (
         "dt",
         Field::Number("dt_s"),
-        "fixed time step, s (default 0.001)",
+        "fixed time step, s (default: the largest step the tolerance allows; 1 ms under heading control)",
+    ),
+    (
+        "tolerance",
+        Field::Number("tolerance"),
+        "relative error of the turning metrics to aim for (default 1e-4)",
+    ),
+    (
+        "full_duration",
+        Field::FullDuration,
+        "integrate the whole duration instead of stopping once settled",
     ),
     (
         "integrator",
@@ -302,7 +314,6 @@ fn numbers<const N: usize>(key: &str, v: &Bound<'_, PyAny>) -> PyResult<[f64; N]
 fn spec_number<'a>(s: &'a mut SimulationSpec, key: &str) -> &'a mut f64 {
     match key {
         "duration_s" => &mut s.duration_s,
-        "dt_s" => &mut s.dt_s,
         "rtol" => &mut s.rtol,
         "atol" => &mut s.atol,
         _ => &mut s.control_rate_hz,
@@ -385,6 +396,9 @@ pub fn spec_of(
                 })?;
             }
             Field::Number("heading_deg") => spec.heading_deg = Some(number(&key, &v)?),
+            Field::Number("dt_s") => spec.dt_s = Some(number(&key, &v)?),
+            Field::Number("tolerance") => spec.tolerance = number(&key, &v)?,
+            Field::FullDuration => spec.full_duration = switch(&key, &v)?,
             Field::Number(n) => *spec_number(&mut spec, n) = number(&key, &v)?,
             Field::SixDof => spec.six_dof = switch(&key, &v)?,
             Field::NoMunk => spec.munk_moment = !switch(&key, &v)?,

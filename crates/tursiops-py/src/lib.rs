@@ -120,8 +120,15 @@ fn simulate<'py>(
     kwargs: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>)> {
     let (loaded, record) = load(kwargs, "simulate")?;
+    // A trajectory is the whole run on the stepping grid, as `simulate --out` writes it.
     let outcome = py
-        .detach(|| loaded.run(record))
+        .detach(|| {
+            if trajectory {
+                loaded.run_trajectory(record)
+            } else {
+                loaded.run(record)
+            }
+        })
         .map_err(|e| kwargs::run_error(&e))?;
     let json = summary_json(&outcome.summary)?;
     let columns = if trajectory {

@@ -108,6 +108,8 @@ class Case(TypedDict, total=False):
     ramp: float
     duration: float
     dt: float
+    tolerance: float
+    full_duration: bool
     integrator: str
     rtol: float
     atol: float
@@ -144,6 +146,7 @@ class RunSummary(TypedDict):
     period_s: float
     duration_s: float
     dt_s: float
+    estimated_error: Optional[float]
     kinetic_energy_start_j: float
     kinetic_energy_end_j: float
 
