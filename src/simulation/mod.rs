@@ -533,8 +533,9 @@ impl Simulation {
 
     /// Aim the turning metrics of [`run`](Simulation::run) at a relative error of `tol`
     /// (the CLI's default is [`DEFAULT_TOLERANCE`]): `run` takes the largest step a
-    /// step-halving check accepts (RK4's and Euler's error estimated by Richardson from
-    /// the metrics at `dt` and `dt/2`, starting from a 32nd of the gait's fastest period)
+    /// step-halving check accepts (the error of RK4's or Euler's metrics estimated by
+    /// Richardson from three steps `dt`, `dt/2`, `dt/4`, with the order the two changes
+    /// show, starting from a 32nd of the gait's fastest period)
     /// and stops once the metrics have settled to `tol` over whole cycles (see
     /// [`full_duration`](Simulation::full_duration)), the duration its most. The result
     /// says which step it took and the error it estimated. Dormand-Prince takes its own
@@ -548,7 +549,7 @@ impl Simulation {
     ///     .gait(GaitParams { pattern: Pattern::HeadOffset, head_offset_rad: 0.5, ..GaitParams::default() })
     ///     .tolerance(1e-4);
     /// let r = sim.run()?;
-    /// assert!(r.step_s > 0.01 && r.estimated_error.unwrap() <= 1e-4);
+    /// assert!(r.step_s > 0.005 && r.estimated_error.unwrap() <= 1e-4); // not 1 ms
     /// assert!(r.duration_s < 300.0); // stopped once settled
     /// # Ok::<(), tursiops::Error>(())
     /// ```
@@ -562,10 +563,11 @@ impl Simulation {
 
     /// Whether [`run`](Simulation::run) integrates the whole duration (`true`, the
     /// default of [`new`](Simulation::new)) or stops once the turning metrics have settled
-    /// to the tolerance: the mean yaw rate and speed of two successive windows of at
-    /// least ten gait cycles and 20 s differ by at most the tolerance (and a turn has gone
-    /// half round, for its tactical diameter, or never will within the duration). A
-    /// stopped run averages its metrics over its last window.
+    /// to the tolerance over three windows of at least ten gait cycles and 20 s (see
+    /// `tursiops_metrics::settled_to`: the last window's cycles repeat, and what is left
+    /// of the transient, extrapolated from the windows' means, is within the tolerance),
+    /// and a turn has gone half round (for its tactical diameter) or never will within
+    /// the duration. A stopped run averages its metrics over its last window.
     #[must_use]
     pub fn full_duration(mut self, full: bool) -> Simulation {
         self.stop_when_settled = !full;
@@ -720,20 +722,30 @@ impl Simulation {
             // Dormand-Prince controls its own error: one run on the output grid.
             IntegratorKind::Dopri5 { .. } => return self.run_on(self.grid()),
         };
-        // Step halving: Richardson's estimate of the finer run's error is the change of
-        // the metrics over 2^p - 1.
+        // Step halving: Richardson's estimate of the finest run's error from three steps,
+        // with the order observed from the two changes (at most the method's: a gait
+        // whose forcing is not smooth in time converges more slowly than RK4's fourth
+        // order), e = |d2| / (2^p - 1).
         let mut dt = self.fastest_period_s()? / AUTO_STEPS_PER_PERIOD;
-        let mut coarse = self.run_on(Grid::auto(dt))?;
+        let coarse = self.run_on(Grid::auto(dt))?;
+        let mut middle = self.run_on(Grid::auto(dt / 2.0))?;
+        let mut d1 = metrics_change(&coarse.metrics, &middle.metrics, &self.robot);
         loop {
-            let mut fine = self.run_on(Grid::auto(dt / 2.0))?;
-            let error = metrics_change(&coarse.metrics, &fine.metrics, &self.robot)
-                / (f64::powi(2.0, order) - 1.0);
-            if error <= self.tolerance || dt / 2.0 <= MIN_AUTO_STEP_S {
+            let mut fine = self.run_on(Grid::auto(dt / 4.0))?;
+            let d2 = metrics_change(&middle.metrics, &fine.metrics, &self.robot);
+            let observed = if d2 > 0.0 && d1 > d2 {
+                (d1 / d2).log2().min(f64::from(order))
+            } else {
+                1.0
+            };
+            let error = d2 / (2f64.powf(observed.max(1.0)) - 1.0);
+            if error <= self.tolerance || dt / 4.0 <= MIN_AUTO_STEP_S {
                 fine.estimated_error = Some(error);
                 return Ok(fine);
             }
             dt /= 2.0;
-            coarse = fine;
+            middle = fine;
+            d1 = d2;
         }
     }
 
@@ -745,7 +757,7 @@ impl Simulation {
             return run.finish();
         }
         let window = settle_window_s(run.period_s());
-        let mut next = 2.0 * window;
+        let mut next = 3.0 * window;
         while !run.is_finished() {
             run.control(&mut ())?;
             run.step()?;

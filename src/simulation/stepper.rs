@@ -515,8 +515,8 @@ impl<'a, I: Integrator> Stepper<'a, I> {
             y: &t.y_m,
             yaw: Some(&t.yaw_rad),
         };
-        if !tursiops_metrics::settled_to(&path, window_s, tolerance, self.sim.robot.body_length_m())
-        {
+        let length = self.sim.robot.body_length_m();
+        if !tursiops_metrics::settled_to(&path, self.period_s(), window_s, tolerance, length) {
             return false;
         }
         let wrap = |d: f64| {

@@ -48,6 +48,10 @@ pub struct Setup {
     pub rtol: f64,
     /// Fixed averaging window, s, or `None` for the steady-state detector.
     pub window_s: Option<f64>,
+    /// Integrate every case's whole duration (default `true`: calibration's objective
+    /// stays smooth in the parameters); `false` stops each once its metrics have settled
+    /// to 1e-4 (see `Simulation::full_duration`), as `validate` does by default.
+    pub full_duration: bool,
     /// Exponent p of the norm calibration minimises, `sum |e_i|^p` over the relative
     /// errors (default 2: least squares). A larger p weighs the worst numbers more, towards
     /// the minimax fit that a bound on every error asks for; the standard errors then
@@ -80,6 +84,7 @@ impl Setup {
             duration_s: 300.0,
             rtol: 1e-7,
             window_s: None,
+            full_duration: true,
             norm_exponent: 2.0,
             method: Method::default(),
         }
@@ -213,11 +218,15 @@ impl Setup {
     /// setup's tolerance, over the setup's duration (a [`SimulationSpec`] over the robot
     /// and the model being calibrated).
     fn simulation(&self, gait: GaitParams) -> Result<Simulation, Error> {
+        // Dormand-Prince chooses its steps; `dt_s` is the 10 ms grid of rows (every
+        // tenth 1 ms step), as it always was.
         let spec = SimulationSpec {
             integrator: IntegratorKind::DOPRI5,
             rtol: self.rtol,
             atol: 1e-10,
             duration_s: self.duration_s,
+            dt_s: Some(1e-3),
+            full_duration: self.full_duration,
             ..SimulationSpec::default()
         };
         spec.load_with(self.robot.clone(), self.spec()?)?

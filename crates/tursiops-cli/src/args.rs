@@ -131,6 +131,10 @@ pub struct ValidateArgs {
         allow_negative_numbers = true
     )]
     pub max_rel_error: Option<f64>,
+    /// Integrate every case's 300 s instead of stopping each once its turning metrics
+    /// have settled to 1e-4 (the run's metrics are then those of its last 20 s or more).
+    #[arg(long = "full-duration")]
+    pub full_duration: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

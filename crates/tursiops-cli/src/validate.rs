@@ -46,7 +46,9 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         None => None,
     };
     let (robot, spec) = a.setup.load()?;
-    let setup = Setup::new(robot, &spec);
+    let mut setup = Setup::new(robot, &spec);
+    // Each case stops once its metrics have settled, unless --full-duration.
+    setup.full_duration = a.full_duration;
     let checks = check(&setup, &reference)?;
     let (rms, worst, n) = summary(checks.iter().flat_map(|c| c.relative_errors()));
     let points = match &data {

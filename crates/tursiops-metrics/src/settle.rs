@@ -27,11 +27,17 @@ fn window_means(path: &Path2<'_>, yaw: &[f64], a: f64, b: f64) -> (f64, f64) {
 }
 
 /// Whether the run recorded in `path` (its heading required) has settled to
-/// `tolerance`: over the last `2 window_s` (whole cycles of the gait, at least two), the
-/// mean yaw rate and speed of the first half and of the second differ by at most
-/// `tolerance` times the second's (the yaw rate's scale at least the speed over the body
-/// length, so that a straight run counts as settled). With the slow modes' relaxation
-/// time below `window_s`, what is left of the transient is smaller still.
+/// `tolerance`, judged on its last three windows of `window_s` (whole cycles of
+/// `period_s`), for the mean yaw rate and the mean speed alike (the yaw rate on a scale of
+/// at least the speed over the body length, so that a straight run counts as settled):
+///
+/// * every cycle of the last window lies within `tolerance` of the window's mean (a
+///   steady turn's cycles repeat; a transient or an oscillation moves them apart);
+/// * what is left of the transient, extrapolated from the three window means `m1, m2,
+///   m3` as a geometric approach to the limit (Aitken's delta-squared: the changes
+///   `d1 = m2 - m1`, `d2 = m3 - m2` shrink by `q = d2 / d1`, so `m3` is
+///   `d2 q / (1 - q)` from the limit), is within `tolerance` too. A drift that does not
+///   shrink window by window (a mode slower than the windows) never counts as settled.
 ///
 /// ```
 /// use tursiops_metrics::{Path2, settled_to};
@@ -41,28 +47,62 @@ fn window_means(path: &Path2<'_>, yaw: &[f64], a: f64, b: f64) -> (f64, f64) {
 /// let y: Vec<f64> = t.iter().map(|t| 0.8 * (1.0 - (0.25 * t).cos())).collect();
 /// let yaw: Vec<f64> = t.iter().map(|t| 0.25 * t).collect();
 /// let path = Path2 { t: &t, x: &x, y: &y, yaw: Some(&yaw) };
-/// assert!(settled_to(&path, 20.0, 1e-4, 1.0));
+/// assert!(settled_to(&path, 1.0, 19.0, 1e-4, 1.0));
 /// # Ok::<(), tursiops_metrics::MetricsError>(())
 /// ```
 #[must_use]
-pub fn settled_to(path: &Path2<'_>, window_s: f64, tolerance: f64, body_length_m: f64) -> bool {
+pub fn settled_to(
+    path: &Path2<'_>,
+    period_s: f64,
+    window_s: f64,
+    tolerance: f64,
+    body_length_m: f64,
+) -> bool {
     let Some(yaw) = path.yaw else {
         return false;
     };
     let n = path.t.len();
-    if n < 3 || yaw.len() != n || window_s.is_nan() || window_s <= 0.0 {
+    if n < 3 || yaw.len() != n || period_s.is_nan() || period_s <= 0.0 || window_s.is_nan() {
         return false;
     }
+    let per_window = (window_s / period_s).round().max(1.0) as usize;
+    let w = per_window as f64 * period_s;
     let end = path.t[n - 1];
-    let start = end - 2.0 * window_s;
-    if start < path.t[0] {
+    if end - 3.0 * w < path.t[0] {
         return false;
     }
-    let (yaw_a, speed_a) = window_means(path, yaw, start, end - window_s);
-    let (yaw_b, speed_b) = window_means(path, yaw, end - window_s, end);
-    let yaw_scale = yaw_b.abs().max(speed_b / body_length_m);
-    (yaw_a - yaw_b).abs() <= tolerance * yaw_scale
-        && (speed_a - speed_b).abs() <= tolerance * speed_b.max(crate::MIN_SWIMMING_SPEED_M_S)
+    let [m1, m2, m3] =
+        [3.0, 2.0, 1.0].map(|k| window_means(path, yaw, end - k * w, end - (k - 1.0) * w));
+    let yaw_scale = m3.0.abs().max(m3.1 / body_length_m);
+    let speed_scale = m3.1.max(crate::MIN_SWIMMING_SPEED_M_S);
+    let cycles_repeat = (0..per_window).all(|k| {
+        let a = end - w + k as f64 * period_s;
+        let (y, s) = window_means(path, yaw, a, a + period_s);
+        (y - m3.0).abs() <= tolerance * yaw_scale && (s - m3.1).abs() <= tolerance * speed_scale
+    });
+    cycles_repeat
+        && left_over(m1.0, m2.0, m3.0, tolerance * yaw_scale) <= tolerance * yaw_scale
+        && left_over(m1.1, m2.1, m3.1, tolerance * speed_scale) <= tolerance * speed_scale
+}
+
+/// How far `m3` is from the limit of `m1, m2, m3` approaching it geometrically (Aitken):
+/// `d2 q / (1 - q)` for changes shrinking by `q = d2 / d1` in `(0, 1)`; `|d2|` for an
+/// approach that overshoots (`q < 0`) and for changes both below a hundredth of `band`
+/// (rounding, not a transient); infinite for a change that does not shrink.
+fn left_over(m1: f64, m2: f64, m3: f64, band: f64) -> f64 {
+    let (d1, d2) = (m2 - m1, m3 - m2);
+    if d1.abs().max(d2.abs()) <= 0.01 * band {
+        return d2.abs();
+    }
+    let q = d2 / d1;
+    if q.is_nan() || q.abs() >= 1.0 {
+        return f64::INFINITY;
+    }
+    if q < 0.0 {
+        d2.abs()
+    } else {
+        d2.abs() * q / (1.0 - q)
+    }
 }
 
 #[cfg(test)]
@@ -100,16 +140,27 @@ mod tests {
                 yaw: Some(&c.3),
             }
         }
-        assert!(settled_to(&path(&steady), 20.0, 1e-4, 1.0));
-        // A turn converging as exp(-t / 10 s): 3e-2 of it left at 35 s, 1e-5 at 115 s.
+        assert!(settled_to(&path(&steady), 1.0, 20.0, 1e-4, 1.0));
+        // A turn converging as exp(-t / 10 s): 2.5e-3 of it left at 60 s, 1e-5 at 115 s.
         let decaying = circle(|s| 0.3 * (1.0 - (-s / 10.0).exp()), 60);
-        assert!(!settled_to(&path(&decaying), 20.0, 1e-4, 1.0));
+        assert!(!settled_to(&path(&decaying), 1.0, 20.0, 1e-4, 1.0));
         let later = circle(|s| 0.3 * (1.0 - (-s / 10.0).exp()), 160);
-        assert!(settled_to(&path(&later), 20.0, 1e-4, 1.0));
-        // Too short for two windows, or no heading: not settled.
-        assert!(!settled_to(&path(&steady), 40.0, 1e-4, 1.0));
+        assert!(settled_to(&path(&later), 1.0, 20.0, 1e-4, 1.0));
+        // A slow mode (200 s) whose windows barely differ (1e-5 of the turn per
+        // window at 150 s) is still 5e-4 from its limit: not settled.
+        let slow = circle(|s| 0.3 * (1.0 - 2e-3 * (-s / 200.0).exp()), 150);
+        assert!(!settled_to(&path(&slow), 1.0, 20.0, 1e-4, 1.0));
+        // Too short for three windows, or no heading: not settled.
+        assert!(!settled_to(&path(&steady), 1.0, 25.0, 1e-4, 1.0));
+        // A slow oscillation of the turn (period 40 s, 1e-3 of it) whose two windows
+        // happen to agree is not settled.
+        let wobbly = circle(
+            |s| 0.3 * (1.0 + 1e-3 * (std::f64::consts::TAU * s / 40.0).cos()),
+            60,
+        );
+        assert!(!settled_to(&path(&wobbly), 1.0, 20.0, 1e-4, 1.0));
         let mut no_yaw = path(&steady);
         no_yaw.yaw = None;
-        assert!(!settled_to(&no_yaw, 20.0, 1e-4, 1.0));
+        assert!(!settled_to(&no_yaw, 1.0, 20.0, 1e-4, 1.0));
     }
 }

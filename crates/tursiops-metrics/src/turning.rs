@@ -303,6 +303,11 @@ pub fn turning_metrics(
     let yaw_rate = (psi[cycles] - psi[first]) / (tb - ta);
     let lo = path.t.partition_point(|&s| s < ta);
     let hi = path.t.partition_point(|&s| s <= tb);
+    if hi < lo + 2 {
+        return Err(MetricsError::Input(format!(
+            "fewer than two samples between {ta:.3} s and {tb:.3} s, the cycles averaged"
+        )));
+    }
     let xs = &path.x[lo..hi];
     let ys = &path.y[lo..hi];
     let length: f64 = xs
