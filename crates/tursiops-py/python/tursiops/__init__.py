@@ -223,6 +223,13 @@ def simulate(
     """Runs one case; its :class:`RunSummary` (or :class:`HeadingSummary` with
     ``heading_deg``), the record ``tursiops simulate --json`` prints.
 
+    The step is chosen for ``tolerance`` (relative error of the turning metrics, default
+    1e-4) by step halving, and the run stops once the metrics have settled, unless
+    ``dt=`` fixes the step and ``full_duration=True`` runs the whole ``duration``; the
+    record's ``dt_s``, ``duration_s`` and ``estimated_error`` say what was done. With
+    ``trajectory`` or ``out`` the run is the whole duration on the stepping grid, as
+    ``simulate --out`` writes it; under ``heading_deg`` the step is 1 ms unless ``dt=``.
+
     Args:
         trajectory: add ``"trajectory"``: the trajectory's columns (the ``simulate --out``
             CSV's, plus those ``record=["attitude", "joints", "forces"]`` asks for) as
