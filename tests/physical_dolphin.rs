@@ -27,7 +27,11 @@ fn the_physical_variant_has_a_quarter_of_eq_51_and_lambs_added_mass() {
     let m = physical.added_mass().diagonal;
     assert_eq!([m[0], m[1], m[2], m[4], m[5]], lamb);
     // Slender-body theory's bound: the sway added mass near the displaced mass, not 1.38 times.
-    assert!((m[1] / b.mass_kg - 0.917).abs() < 0.005, "{}", m[1] / b.mass_kg);
+    assert!(
+        (m[1] / b.mass_kg - 0.917).abs() < 0.005,
+        "{}",
+        m[1] / b.mass_kg
+    );
     assert!(paper.added_mass().diagonal[1] / a.mass_kg > 1.37);
 }
 
@@ -40,7 +44,10 @@ fn the_default_model_is_directionally_stable_on_the_physical_dolphin() {
             .duration_s(60.0)
             .stability()
             .unwrap();
-        s.eigenvalues.iter().map(|e| e[0]).fold(f64::NEG_INFINITY, f64::max)
+        s.eigenvalues
+            .iter()
+            .map(|e| e[0])
+            .fold(f64::NEG_INFINITY, f64::max)
     };
     let (a, b) = (slowest(&paper), slowest(&physical));
     assert!(a > 0.05, "Table 2's: unstable ({a})");

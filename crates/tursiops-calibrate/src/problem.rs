@@ -53,31 +53,49 @@ impl Problem<'_> {
 
     /// The forward-difference Jacobian of the stacked objective at `x`, whose objective is
     /// `r`: backward at an upper bound or where the forward point is infeasible (a joint
-    /// limit, a diverging run). Leaves the setup at `x`.
+    /// limit, a diverging run). The columns are computed in parallel, each on its own copy
+    /// of the setup (their cases in parallel within), so that every core has work even
+    /// when the data have fewer cases than the machine has cores. Leaves the setup at `x`.
     pub fn jacobian(&mut self, x: &[f64], r: &[f64]) -> Result<Mat<f64>, Error> {
+        use rayon::prelude::*;
         let (nr, np) = (r.len(), self.params.len());
+        let base: &Setup = self.setup;
+        let (params, scale, reference) = (self.params, &self.scale, self.reference);
+        let columns: Vec<Result<Vec<f64>, Error>> = (0..np)
+            .into_par_iter()
+            .map(|k| {
+                let mut setup = base.clone();
+                let mut column = Problem {
+                    setup: &mut setup,
+                    reference,
+                    params,
+                    scale: scale.clone(),
+                };
+                let mut xp = x.to_vec();
+                let h = 1e-3 * x[k].abs().max(1e-2);
+                let mut sign = if (xp[k] + h) * scale[k] <= params[k].bounds()[1] {
+                    1.0
+                } else {
+                    -1.0
+                };
+                xp[k] += sign * h;
+                column.apply(&xp)?;
+                let rp = match column.stacked() {
+                    Ok((rp, _)) => rp,
+                    Err(_) => {
+                        sign = -sign;
+                        xp[k] = x[k] + sign * h;
+                        column.apply(&xp)?;
+                        column.stacked()?.0
+                    }
+                };
+                Ok((0..nr).map(|i| (rp[i] - r[i]) / (sign * h)).collect())
+            })
+            .collect();
         let mut j = Mat::<f64>::zeros(nr, np);
-        for k in 0..np {
-            let mut xp = x.to_vec();
-            let h = 1e-3 * x[k].abs().max(1e-2);
-            let mut sign = if (xp[k] + h) * self.scale[k] <= self.params[k].bounds()[1] {
-                1.0
-            } else {
-                -1.0
-            };
-            xp[k] += sign * h;
-            self.apply(&xp)?;
-            let rp = match self.stacked() {
-                Ok((rp, _)) => rp,
-                Err(_) => {
-                    sign = -sign;
-                    xp[k] = x[k] + sign * h;
-                    self.apply(&xp)?;
-                    self.stacked()?.0
-                }
-            };
-            for i in 0..nr {
-                j[(i, k)] = (rp[i] - r[i]) / (sign * h);
+        for (k, column) in columns.into_iter().enumerate() {
+            for (i, v) in column?.into_iter().enumerate() {
+                j[(i, k)] = v;
             }
         }
         self.apply(x)?;
