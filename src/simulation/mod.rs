@@ -340,23 +340,25 @@ pub(super) fn settle_window_s(period_s: f64) -> f64 {
 }
 
 /// The largest relative change between two runs' turning metrics: the yaw rate (on the
-/// scale of the speed over the body length at least, so that a straight run's zero is
-/// not divided by), the speed and surge, and the radius of a turn.
+/// scale of a hundredth of the speed over the body length at least, a circle of a hundred
+/// body lengths, so that a straight run's zero is not divided by), the speed and surge,
+/// and the radius of a turn.
 fn metrics_change(a: &TurningMetrics, b: &TurningMetrics, robot: &Robot) -> f64 {
     let length = robot.body_length_m();
     let speed = b
         .speed_m_s
         .abs()
         .max(tursiops_metrics::MIN_SWIMMING_SPEED_M_S);
+    let straight = tursiops_metrics::STRAIGHT_YAW_SCALE * speed / length;
     let mut change =
-        (a.yaw_rate_rad_s - b.yaw_rate_rad_s).abs() / b.yaw_rate_rad_s.abs().max(speed / length);
+        (a.yaw_rate_rad_s - b.yaw_rate_rad_s).abs() / b.yaw_rate_rad_s.abs().max(straight);
     change = change.max((a.speed_m_s - b.speed_m_s).abs() / speed);
     change = change.max((a.surge_m_s - b.surge_m_s).abs() / speed);
     if a.radius_m.is_finite() && b.radius_m.is_finite() {
         change = change.max((a.radius_m - b.radius_m).abs() / b.radius_m);
     } else if a.radius_m.is_finite() != b.radius_m.is_finite() {
         // One straight, one turning: only a small turn can be either.
-        change = change.max((a.yaw_rate_rad_s - b.yaw_rate_rad_s).abs() / (speed / length));
+        change = change.max((a.yaw_rate_rad_s - b.yaw_rate_rad_s).abs() / straight);
     }
     change
 }

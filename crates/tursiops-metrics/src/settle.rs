@@ -2,6 +2,11 @@
 
 use crate::turning::Path2;
 
+/// The smallest yaw-rate scale of a relative comparison, as a fraction of the speed over
+/// the body length: a circle of a hundred body lengths, below which a run counts as
+/// straight (its yaw rate's relative error would divide by nearly zero).
+pub const STRAIGHT_YAW_SCALE: f64 = 0.01;
+
 /// The mean yaw rate (rad/s) and path speed (m/s) of `path` between `a` and `b` (s),
 /// the heading unwrapped over the samples between them and interpolated at the ends.
 fn window_means(path: &Path2<'_>, yaw: &[f64], a: f64, b: f64) -> (f64, f64) {
@@ -29,7 +34,8 @@ fn window_means(path: &Path2<'_>, yaw: &[f64], a: f64, b: f64) -> (f64, f64) {
 /// Whether the run recorded in `path` (its heading required) has settled to
 /// `tolerance`, judged on its last three windows of `window_s` (whole cycles of
 /// `period_s`), for the mean yaw rate and the mean speed alike (the yaw rate on a scale of
-/// at least the speed over the body length, so that a straight run counts as settled):
+/// at least [`STRAIGHT_YAW_SCALE`] times the speed over the body length, so that a
+/// straight run's near-zero rate is not divided by):
 ///
 /// * every cycle of the last window lies within `tolerance` of the window's mean (a
 ///   steady turn's cycles repeat; a transient or an oscillation moves them apart);
@@ -73,7 +79,7 @@ pub fn settled_to(
     }
     let [m1, m2, m3] =
         [3.0, 2.0, 1.0].map(|k| window_means(path, yaw, end - k * w, end - (k - 1.0) * w));
-    let yaw_scale = m3.0.abs().max(m3.1 / body_length_m);
+    let yaw_scale = m3.0.abs().max(STRAIGHT_YAW_SCALE * m3.1 / body_length_m);
     let speed_scale = m3.1.max(crate::MIN_SWIMMING_SPEED_M_S);
     let cycles_repeat = (0..per_window).all(|k| {
         let a = end - w + k as f64 * period_s;
