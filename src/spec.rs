@@ -557,7 +557,7 @@ impl LoadedSpec {
     }
 
     /// Runs the spec as a trajectory output does (`simulate --out`): the whole duration
-    /// on the stepping grid ([`Simulation::step_s`], rows at 100 Hz), the gait open loop
+    /// at [`Simulation::step_s`] (1 ms unless `dt_s`, rows at 100 Hz), the gait open loop
     /// or under the heading controller.
     ///
     /// # Errors

@@ -327,6 +327,9 @@ pub const DEFAULT_CONTROL_RATE_HZ: f64 = 50.0;
 /// The relative error of the turning metrics the command line and the spec aim for.
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 
+/// The step of a [`Stepper`] under a tolerance, s.
+const STEPPING_DT_S: f64 = 1e-3;
+
 /// A tolerance run's first step is the fastest period over this.
 const AUTO_STEPS_PER_PERIOD: f64 = 32.0;
 
@@ -541,9 +544,8 @@ impl Simulation {
     /// and stops once the metrics have settled to `tol` over whole cycles (see
     /// [`full_duration`](Simulation::full_duration)), the duration its most. The result
     /// says which step it took and the error it estimated. Dormand-Prince takes its own
-    /// steps and is run once; a [`Stepper`] (closed loop, streamed output) takes
-    /// [`step_s`](Simulation::step_s) unchecked, or a fixed step from
-    /// [`dt_s`](Simulation::dt_s).
+    /// steps and is run once; a [`Stepper`] (closed loop, streamed output) takes 1 ms
+    /// ([`step_s`](Simulation::step_s)), or a fixed step from [`dt_s`](Simulation::dt_s).
     ///
     /// ```
     /// use tursiops::{GaitParams, Pattern, Simulation};
@@ -802,8 +804,7 @@ impl Simulation {
     }
 
     /// The time step a [`Stepper`] takes, s (for adaptive methods, the output interval's
-    /// unit): the fixed step, or under a [`tolerance`](Simulation::tolerance) the largest
-    /// step of at most a 64th of the gait's fastest period that divides 0.01 s (rows are
+    /// unit): the fixed step, or under a [`tolerance`](Simulation::tolerance) 1 ms (rows
     /// recorded at 100 Hz).
     #[must_use]
     pub fn step_s(&self) -> f64 {
@@ -811,15 +812,14 @@ impl Simulation {
     }
 
     /// The grid a [`Stepper`] runs on: the fixed step and its recording interval, or (a
-    /// tolerance) at most a 64th of the fastest period, recorded at 100 Hz.
+    /// tolerance) 1 ms recorded at 100 Hz.
     pub(super) fn grid(&self) -> Grid {
         if self.auto_step {
-            // At most a 64th of the fastest period, on the 100 Hz grid of recorded rows.
-            let p = self.fastest_period_s().unwrap_or(1.0);
-            let k = (0.01 / (p / (2.0 * AUTO_STEPS_PER_PERIOD))).ceil().max(1.0);
+            // Stepping (closed loop, a streamed trajectory) is not checked against the
+            // tolerance: it keeps the 1 ms step it was tuned at, rows at 100 Hz.
             Grid {
-                dt_s: 0.01 / k,
-                record_every: k as usize,
+                dt_s: STEPPING_DT_S,
+                record_every: 10,
             }
         } else {
             Grid {

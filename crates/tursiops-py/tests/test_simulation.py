@@ -16,11 +16,11 @@ def test_stepping_without_commands_is_simulate():
         steps += 1
     assert sim.finished and sim.time_s == pytest.approx(30.0)
     assert steps + 1 == round(30 * 50)  # 50 Hz control intervals by default
-    # Stepping takes the stepping grid (Simulation.step_s: at most a 64th of the fastest
-    # period, on the 100 Hz grid) over the whole duration: simulate with that step, full.
+    # Stepping takes 1 ms over the whole duration (no tolerance check): simulate with that
+    # step, in full.
     result = sim.result()
-    assert result["dt_s"] == 0.01
-    assert result == tursiops.simulate(**kw, dt=result["dt_s"], full_duration=True)
+    assert result["dt_s"] == 0.001
+    assert result == tursiops.simulate(**kw, dt=0.001, full_duration=True)
 
 
 def test_a_head_command_turns_the_robot_and_its_mirror_turns_it_back():

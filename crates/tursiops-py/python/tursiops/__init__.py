@@ -227,8 +227,8 @@ def simulate(
     1e-4) by step halving, and the run stops once the metrics have settled, unless
     ``dt=`` fixes the step and ``full_duration=True`` runs the whole ``duration``; the
     record's ``dt_s``, ``duration_s`` and ``estimated_error`` say what was done. With
-    ``trajectory`` or ``out`` the run is the whole duration on the stepping grid, as
-    ``simulate --out`` writes it; under ``heading_deg`` the step is 1 ms unless ``dt=``.
+    ``trajectory`` or ``out`` the run is the whole duration at 1 ms (unless ``dt=``), as
+    ``simulate --out`` writes it; so is a run under ``heading_deg``.
 
     Args:
         trajectory: add ``"trajectory"``: the trajectory's columns (the ``simulate --out``
