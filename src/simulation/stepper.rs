@@ -519,26 +519,14 @@ impl<'a, I: Integrator> Stepper<'a, I> {
         if !tursiops_metrics::settled_to(&path, self.period_s(), window_s, tolerance, length) {
             return false;
         }
-        let wrap = |d: f64| {
-            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
-        };
-        let turned: f64 = t
-            .yaw_rad
-            .windows(2)
-            .map(|w| wrap(w[1] - w[0]))
-            .sum::<f64>()
-            .abs();
+        let (start, end) = (t.t_s[0], t.t_s[t.t_s.len() - 1]);
+        let turned = tursiops_metrics::heading_change_rad(&path, start, end).abs();
         if turned >= std::f64::consts::PI {
             return true;
         }
         // The last window's rate carries it the rest of the way, or not.
-        let n = t.t_s.len();
-        let from = t.t_s.partition_point(|&s| s < t.t_s[n - 1] - window_s);
-        let recent: f64 = t.yaw_rad[from..]
-            .windows(2)
-            .map(|w| wrap(w[1] - w[0]))
-            .sum();
-        let rate = recent.abs() / (t.t_s[n - 1] - t.t_s[from]).max(f64::MIN_POSITIVE);
+        let rate =
+            tursiops_metrics::heading_change_rad(&path, end - window_s, end).abs() / window_s;
         rate * (duration_s - self.time_s()) < std::f64::consts::PI - turned
     }
 

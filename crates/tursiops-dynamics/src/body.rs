@@ -41,16 +41,6 @@ pub struct BodyDynamics {
 
 const PLANAR: [usize; 3] = [0, 1, 5];
 
-/// Fossen's `H(r)` (2021, eq. 3.29): `[[I, S(r)^T], [0, I]]`, which takes the twist at
-/// the origin to the twist at `r`.
-fn transfer(r: &Vec3) -> Matrix6<f64> {
-    let mut h = Matrix6::identity();
-    // S(r)^T = -S(r).
-    let s_t = nalgebra::Matrix3::new(0.0, r.z, -r.y, -r.z, 0.0, r.x, r.y, -r.x, 0.0);
-    h.fixed_view_mut::<3, 3>(0, 3).copy_from(&s_t);
-    h
-}
-
 impl BodyDynamics {
     /// Rigid-body mass and inertia from the robot's composite rest pose, added mass from
     /// its hydro annotations (diagonal, eq. 45, about the point the hydro file names,
@@ -60,27 +50,12 @@ impl BodyDynamics {
         robot: &Robot,
         options: DynamicsOptions,
     ) -> Result<BodyDynamics, DynamicsError> {
-        let rb = robot.rigid_body();
-        let mut m = Matrix6::zeros();
-        for i in 0..3 {
-            m[(i, i)] = rb.mass_kg;
-        }
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&rb.inertia_kg_m2);
         let a = robot.added_mass();
-        let mut at_centre = Matrix6::zeros();
-        for (i, v) in a.diagonal.iter().enumerate() {
-            at_centre[(i, i)] = *v;
-        }
-        let c = a.centre_m;
-        let added = if c == Vec3::zeros() {
-            at_centre
-        } else {
-            let h = transfer(&c);
-            h.transpose() * at_centre * h
-        };
+        let m = robot.rigid_body().mass_matrix();
+        let added = a.matrix_about_origin();
         let mut dynamics = BodyDynamics::new(m, added, options)?;
         if a.zero_munk_terms {
-            dynamics.munk_zeroed = Some((at_centre, c));
+            dynamics.munk_zeroed = Some((a.matrix(), a.centre_m));
         }
         Ok(dynamics)
     }

@@ -12,7 +12,6 @@
 //! REP-103 (`y` to port, `z` up), a half turn about `x`. Every law below is written with
 //! vectors (or is odd in `y` and `z` together), so it reads the same in both frames.
 
-use nalgebra::Matrix6;
 use tursiops_robot::{Robot, Vec3};
 
 use crate::force_model::{ForceInput, ForceModel, Wrench};
@@ -21,34 +20,6 @@ use crate::force_model::{ForceInput, ForceModel, Wrench};
 #[inline]
 fn velocity_at(input: &ForceInput<'_>, c: &Vec3) -> Vec3 {
     input.body.point_velocity(c, &Vec3::zeros())
-}
-
-/// The generalised mass matrix (rigid body and added mass) about the body point `c`,
-/// Fossen's `M = H(r)^T M_O H(r)` (2021, eq. 3.34) with `H(r)` taking the twist at the
-/// origin to the twist at `r`.
-fn mass_matrix_about(robot: &Robot, c: &Vec3) -> Matrix6<f64> {
-    let h = |r: &Vec3| {
-        let mut h = Matrix6::identity();
-        let s_t = nalgebra::Matrix3::new(0.0, r.z, -r.y, -r.z, 0.0, r.x, r.y, -r.x, 0.0);
-        h.fixed_view_mut::<3, 3>(0, 3).copy_from(&s_t);
-        h
-    };
-    let rb = robot.rigid_body();
-    let mut m = Matrix6::zeros();
-    for i in 0..3 {
-        m[(i, i)] = rb.mass_kg;
-    }
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&rb.inertia_kg_m2);
-    let a = robot.added_mass();
-    let mut added = Matrix6::zeros();
-    for (i, v) in a.diagonal.iter().enumerate() {
-        added[(i, i)] = *v;
-    }
-    let ha = h(&a.centre_m);
-    let about_origin = m + ha.transpose() * added * ha;
-    // The twist at c from the twist at the origin is H(c); the origin's from c's, H(-c).
-    let hc = h(&(-c));
-    hc.transpose() * about_origin * hc
 }
 
 /// Linear damping given as time constants and damping ratios (Fossen 2021, sec. 8.4.2,
@@ -87,7 +58,7 @@ impl LinearDamping {
     #[must_use]
     pub fn for_robot(robot: &Robot, times: DampingTimes) -> Option<LinearDamping> {
         let c = robot.body().centre_of_buoyancy_m;
-        let m = mass_matrix_about(robot, &c);
+        let m = robot.mass_matrix_about(&c);
         let weight = robot.rigid_body().mass_kg * robot.fluid().gravity_m_s2;
         let bg = c.z;
         let mut d = [0.0; 6];
@@ -277,11 +248,11 @@ pub struct ControlSurfaceForces;
 impl ForceModel for ControlSurfaceForces {
     fn wrench(&self, input: &ForceInput<'_>) -> Wrench {
         let rho = input.robot.fluid().density_kg_m3;
-        let cb = input.robot.body().centre_of_buoyancy_m;
+        // Every surface meets the vehicle's speed at the centre of buoyancy.
+        let v = velocity_at(input, &input.robot.body().centre_of_buoyancy_m);
         let mut total = Wrench::zero();
         for s in input.robot.control_surfaces() {
             let delta = input.kinematics.joint_motion(s.joint).angle_rad;
-            let v = velocity_at(input, &cb);
             let along = v.dot(&s.hinge_axis);
             let u2 = (v.norm_squared() - along * along).max(0.0);
             let q = 0.5 * rho * u2 * s.area_m2 * s.lift_slope_per_rad;
@@ -325,22 +296,22 @@ impl ForceModel for PropellerForces {
         let va = (1.0 - p.wake_fraction) * speed;
         let d = p.diameter_m;
         let n2 = n.abs() * n;
-        let (thrust, torque) = if n > 0.0 {
-            // K_T(J) |n| n = K_T0 |n| n + slope (V_a / D) |n|, the J of K_T(J) times n^2.
-            let kt =
-                (p.thrust_coefficient_at_fit - p.thrust_coefficient_at_rest) / p.advance_ratio_fit;
-            let kq =
-                (p.torque_coefficient_at_fit - p.torque_coefficient_at_rest) / p.advance_ratio_fit;
-            (
-                rho * d.powi(4) * (p.thrust_coefficient_at_rest * n2 + kt * (va / d) * n.abs()),
-                rho * d.powi(5) * (p.torque_coefficient_at_rest * n2 + kq * (va / d) * n.abs()),
-            )
-        } else {
-            (
-                rho * d.powi(4) * p.thrust_coefficient_at_rest * n2,
-                rho * d.powi(5) * p.torque_coefficient_at_rest * n2,
-            )
+        // K(J) |n| n = K_0 |n| n + slope (V_a / D) |n| forward (the J of K(J) times n^2),
+        // the bollard value alone in reverse.
+        let coefficient = |at_rest: f64, at_fit: f64| {
+            if n > 0.0 {
+                let slope = (at_fit - at_rest) / p.advance_ratio_fit;
+                at_rest * n2 + slope * (va / d) * n.abs()
+            } else {
+                at_rest * n2
+            }
         };
+        let thrust = rho
+            * d.powi(4)
+            * coefficient(p.thrust_coefficient_at_rest, p.thrust_coefficient_at_fit);
+        let torque = rho
+            * d.powi(5)
+            * coefficient(p.torque_coefficient_at_rest, p.torque_coefficient_at_fit);
         let force = p.axis * ((1.0 - p.thrust_deduction) * thrust);
         let mut w = Wrench::at_point(force, p.position_m);
         w.torque += p.axis * (p.torque_factor * torque);

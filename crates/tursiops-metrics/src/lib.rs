@@ -29,7 +29,7 @@ mod turning;
 
 pub use circle::{Circle, fit_circle};
 pub use heading::{HeadingResponse, heading_response};
-pub use settle::{STRAIGHT_YAW_SCALE, settled_to};
+pub use settle::{STRAIGHT_YAW_SCALE, heading_change_rad, settled_to};
 pub use turning::{
     MIN_SWIMMING_SPEED_M_S, MetricsError, MetricsOptions, Path2, TurningMetrics, turning_metrics,
 };

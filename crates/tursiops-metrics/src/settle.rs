@@ -31,6 +31,29 @@ fn window_means(path: &Path2<'_>, yaw: &[f64], a: f64, b: f64) -> (f64, f64) {
     (turned / span, length / span)
 }
 
+/// The heading change of `path` (its heading required, wrapped or not) between `from_s`
+/// and `to_s`, rad: each sample-to-sample change taken the short way, the segments at the
+/// ends in proportion; 0 without a heading.
+///
+/// ```
+/// use tursiops_metrics::{Path2, heading_change_rad};
+/// let t = [0.0, 1.0, 2.0, 3.0];
+/// let yaw = [3.0, -3.2, -3.0, -2.8]; // through +-pi: 0.083, 0.2, 0.2 rad
+/// let z = [0.0; 4];
+/// let path = Path2 { t: &t, x: &z, y: &z, yaw: Some(&yaw) };
+/// let turned = heading_change_rad(&path, 0.0, 3.0);
+/// assert!((turned - (0.4 + (std::f64::consts::TAU - 6.2))).abs() < 1e-12);
+/// ```
+#[must_use]
+pub fn heading_change_rad(path: &Path2<'_>, from_s: f64, to_s: f64) -> f64 {
+    match path.yaw {
+        Some(yaw) if yaw.len() == path.t.len() && to_s > from_s => {
+            window_means(path, yaw, from_s, to_s).0 * (to_s - from_s)
+        }
+        _ => 0.0,
+    }
+}
+
 /// Whether the run recorded in `path` (its heading required) has settled to
 /// `tolerance`, judged on its last three windows of `window_s` (whole cycles of
 /// `period_s`), for the mean yaw rate and the mean speed alike (the yaw rate on a scale of

@@ -30,6 +30,7 @@ pub use kinematics::{ElementKinematics, JointMotion, JointTrajectory, Kinematics
 pub use robot::{
     AddedMass, BodyData, ControlSurface, Fluid, Head, Hull, Joint, JointId, JointKind, Link,
     LinkId, MAX_URDF_DEPTH, Propeller, RigidBody, Robot, Side, Surface, SurfaceRole, TailStock,
+    twist_transfer,
 };
 pub use spheroid::prolate_spheroid_added_mass;
 

@@ -1,6 +1,6 @@
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Rotation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6, Rotation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::RobotError;
 use crate::{Mat3, Vec3};
@@ -134,6 +134,41 @@ impl AddedMass {
             zero_munk_terms: false,
         }
     }
+
+    /// The 6x6 added-mass matrix about its centre ([`centre_m`](AddedMass::centre_m)):
+    /// the diagonal.
+    #[must_use]
+    pub fn matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        for (i, v) in self.diagonal.iter().enumerate() {
+            m[(i, i)] = *v;
+        }
+        m
+    }
+
+    /// The 6x6 added-mass matrix about the body origin, `H(c)^T M_c H(c)` (Fossen 2021,
+    /// eq. 3.34; [`twist_transfer`]); the diagonal itself for a centre at the origin.
+    #[must_use]
+    pub fn matrix_about_origin(&self) -> Matrix6<f64> {
+        let at_centre = self.matrix();
+        if self.centre_m == Vec3::zeros() {
+            return at_centre;
+        }
+        let h = twist_transfer(&self.centre_m);
+        h.transpose() * at_centre * h
+    }
+}
+
+/// Fossen's `H(r)` (2021, eq. 3.29), `[[I, S(r)^T], [0, I]]`: it takes a body's twist at
+/// the origin to its twist at the body point `r`, and moves a mass matrix from `r` to the
+/// origin as `M_O = H(r)^T M_r H(r)`.
+#[must_use]
+pub fn twist_transfer(r: &Vec3) -> Matrix6<f64> {
+    let mut h = Matrix6::identity();
+    // S(r)^T = -S(r).
+    let s_t = Mat3::new(0.0, r.z, -r.y, -r.z, 0.0, r.x, r.y, -r.x, 0.0);
+    h.fixed_view_mut::<3, 3>(0, 3).copy_from(&s_t);
+    h
 }
 
 /// A control surface (a rudder or a stern plane): an all-moving fin on a revolute joint
@@ -338,6 +373,20 @@ pub struct RigidBody {
 }
 
 impl RigidBody {
+    /// The 6x6 rigid-body mass matrix about the body origin: the mass on the first three
+    /// diagonal entries, the inertia about the origin below them (the centre of mass is
+    /// the origin, so there is no coupling block).
+    #[must_use]
+    pub fn mass_matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        for i in 0..3 {
+            m[(i, i)] = self.mass_kg;
+        }
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&self.inertia_kg_m2);
+        m
+    }
+
     /// The inertia about the centre of mass instead of the origin (body axes, kg m^2):
     /// the parallel-axis theorem of [`Robot::composite_of`] undone.
     #[must_use]
@@ -579,6 +628,16 @@ impl Robot {
             com_m: if mass > 0.0 { first / mass } else { first },
             inertia_kg_m2: inertia,
         }
+    }
+
+    /// The generalised mass matrix, rigid body and added mass, about the body point `p`:
+    /// `H(-p)^T M_O H(-p)` (see [`twist_transfer`]).
+    #[must_use]
+    pub fn mass_matrix_about(&self, p: &Vec3) -> Matrix6<f64> {
+        let about_origin = self.rigid_body().mass_matrix() + self.added_mass.matrix_about_origin();
+        // The twist at p from the twist at the origin is H(p); the origin's from p's, H(-p).
+        let h = twist_transfer(&(-p));
+        h.transpose() * about_origin * h
     }
 
     /// The body length used for "BL", m.
