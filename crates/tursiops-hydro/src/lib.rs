@@ -24,6 +24,7 @@ mod error;
 mod force_model;
 pub mod hull;
 pub mod hydrostatics;
+mod kernels;
 pub mod lighthill;
 pub mod munk;
 pub mod quasi_steady;

@@ -301,7 +301,7 @@ pub fn drag_coefficient(rho: f64, area: f64, length: f64, nu: f64, speed: f64) -
 
 /// The Wagner-type growth of lift after a stroke starts, eq. 20:
 /// `1 - 0.165 exp(-0.0455 s) - 0.335 exp(-0.3 s)` (0.5 at `s = 0`, tending to 1).
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn wagner_factor(s: f64) -> f64 {
     if !s.is_finite() {
@@ -504,6 +504,102 @@ impl QuasiSteady {
     /// strips across its span (with `SPLIT` false, the total in the first).
     #[inline(always)]
     fn blade_elements<const SPLIT: bool>(
+        &self,
+        surface: &Surface,
+        c: &ElementConstants,
+        k: &ElementKinematics,
+        body: &BodyState,
+        circulation: Circulation,
+        inv_e: f64,
+    ) -> [Wrench; 3] {
+        // The plate law on the chordwise inflow without the wake's lag: the batched
+        // kernel (`crate::kernels`), tested against `blade_elements_reference`.
+        if self.lift_law == LiftLaw::Plate
+            && self.lift_inflow == LiftInflow::Chordwise
+            && circulation.lag.is_none()
+        {
+            let parts = crate::kernels::plate_strips(&self.plate_fin(
+                surface,
+                c,
+                k,
+                body,
+                circulation,
+                inv_e,
+            ));
+            return if SPLIT {
+                parts
+            } else {
+                let [a, b, p] = parts;
+                [a + b + p, Wrench::zero(), Wrench::zero()]
+            };
+        }
+        self.blade_elements_reference::<SPLIT>(surface, c, k, body, circulation, inv_e)
+    }
+
+    /// What the blade-element kernel needs of one plate-law fin (see `plate` and `fin`).
+    #[inline(always)]
+    fn plate_fin(
+        &self,
+        surface: &Surface,
+        c: &ElementConstants,
+        k: &ElementKinematics,
+        body: &BodyState,
+        circulation: Circulation,
+        inv_e: f64,
+    ) -> crate::kernels::PlateFin {
+        let n = self.blade_elements.max(1);
+        let inv_n = 1.0 / n as f64;
+        let omega = circulation.omega_body + k.angular_velocity_rad_s;
+        let wagner_per_m = if surface.role == SurfaceRole::Pectoral {
+            match self.wagner_time {
+                WagnerTime::Semichords => c.semichords_per_m,
+                WagnerTime::Paper => 1.0,
+                WagnerTime::Off | WagnerTime::Theodorsen => 0.0,
+            }
+        } else {
+            0.0
+        };
+        crate::kernels::PlateFin {
+            normal: k.normal,
+            chord: k.chord,
+            span: k.span,
+            centroid: k.position_m,
+            velocity: body.point_velocity(&k.position_m, &k.velocity_m_s),
+            omega,
+            span_m: c.span,
+            strips: n,
+            half_rho_area: c.half_rho_area * inv_n,
+            drag: c.drag * inv_n * self.drag_scale,
+            chordwise_drag: self.drag_inflow == DragInflow::Chordwise,
+            slope: std::f64::consts::TAU * c.helmbold,
+            wagner_per_m,
+            stroke_time_s: k.stroke_time_s,
+            normal_force: self.normal_force_coefficient,
+            suction: self.leading_edge_suction,
+            circulation_offset: if self.rotational_circulation {
+                0.25 * surface.chord_m * k.normal.dot(&omega.cross(&k.chord))
+            } else {
+                0.0
+            },
+            induced: if self.induced_drag_efficiency > 0.0 {
+                c.inv_pi_ar * inv_e
+            } else {
+                0.0
+            },
+            friction: 2.0 * self.skin_friction_coefficient.max(0.0),
+            pressure: match (surface.role, self.pressure_law) {
+                (SurfaceRole::Caudal, PressureLaw::Cosine) => 1,
+                (SurfaceRole::Caudal, PressureLaw::Sign) => 2,
+                _ => 0,
+            },
+        }
+    }
+
+    /// The scalar reference of the blade-element kernel: each strip as a fin of its own
+    /// (`fin`), its forces taken about the centre of mass at the strip's centre. Every
+    /// option of the model, the wake's lag included.
+    #[inline(always)]
+    fn blade_elements_reference<const SPLIT: bool>(
         &self,
         surface: &Surface,
         c: &ElementConstants,
@@ -917,5 +1013,78 @@ impl ForceModel for PreparedQuasiSteady {
         note: &mut dyn FnMut(String),
     ) {
         self.model.validity(robot, flow, note);
+    }
+}
+
+#[cfg(test)]
+mod kernel_tests {
+    //! The blade-element kernel (`crate::kernels::plate_strips`) against its scalar
+    //! reference, `QuasiSteady::blade_elements_reference`, on every fin of the dolphin.
+    #![allow(clippy::unwrap_used, clippy::expect_used)] // tests fail loudly by design
+
+    use proptest::prelude::*;
+    use tursiops_robot::Kinematics;
+
+    use super::*;
+
+    fn vec3() -> impl Strategy<Value = Vec3> {
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+    }
+
+    fn close(a: &Wrench, b: &Wrench) -> bool {
+        let scale = 1e-300 + b.force.norm() + b.torque.norm();
+        (a.force - b.force).norm() <= 1e-12 * scale && (a.torque - b.torque).norm() <= 1e-12 * scale
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn the_kernel_matches_the_scalar_strips(
+            linear in vec3(), angular in vec3(), fin_velocity in vec3(), fin_omega in vec3(),
+            strips in 1usize..20, stroke in 0.0..3.0f64,
+            wagner in 0usize..3, drag_inflow in 0usize..2, pressure in 0usize..3,
+            induced in prop_oneof![Just(0.0), 0.5..1.0f64], friction in prop_oneof![Just(0.0), 0.001..0.01f64],
+            rotational in any::<bool>(),
+        ) {
+            let robot = Robot::dolphin().unwrap();
+            let model = QuasiSteady {
+                lift_law: LiftLaw::Plate,
+                lift_inflow: LiftInflow::Chordwise,
+                drag_inflow: [DragInflow::Full, DragInflow::Chordwise][drag_inflow],
+                pressure_law: [PressureLaw::Off, PressureLaw::Cosine, PressureLaw::Sign][pressure],
+                wagner_time: [WagnerTime::Semichords, WagnerTime::Paper, WagnerTime::Off][wagner],
+                induced_drag_efficiency: induced,
+                skin_friction_coefficient: friction,
+                rotational_circulation: rotational,
+                drag_scale: 1.3,
+                blade_elements: strips,
+                ..QuasiSteady::default()
+            };
+            let body = BodyState {
+                linear_velocity_m_s: linear,
+                angular_velocity_rad_s: angular,
+                ..BodyState::default()
+            };
+            let kinematics = Kinematics::new(&robot);
+            let (rho, nu) = (robot.fluid().density_kg_m3, robot.fluid().kinematic_viscosity_m2_s);
+            let circulation = Circulation { omega_body: angular, lag: None };
+            for (surface, k) in robot.surfaces().iter().zip(&kinematics.surfaces) {
+                let k = ElementKinematics {
+                    velocity_m_s: fin_velocity,
+                    angular_velocity_rad_s: fin_omega,
+                    stroke_time_s: stroke,
+                    ..*k
+                };
+                let c = ElementConstants::of_surface(surface, rho, nu);
+                let fast = model.blade_elements::<true>(surface, &c, &k, &body, circulation, 0.8);
+                let slow = model.blade_elements_reference::<true>(surface, &c, &k, &body, circulation, 0.8);
+                for (a, b) in fast.iter().zip(&slow) {
+                    prop_assert!(close(a, b), "{:?}: {a:?} against {b:?}", surface.role);
+                }
+                let fast = model.blade_elements::<false>(surface, &c, &k, &body, circulation, 0.8);
+                let slow = model.blade_elements_reference::<false>(surface, &c, &k, &body, circulation, 0.8);
+                prop_assert!(close(&fast[0], &slow[0]), "total: {:?} against {:?}", fast[0], slow[0]);
+            }
+        }
     }
 }
