@@ -10,10 +10,35 @@ use tursiops::{GaitParams, Pattern, Simulation};
 #[path = "../examples/custom_integrator.rs"]
 mod example;
 
-const LIGHTHILL: &str = include_str!("../models/lighthill-slender.toml");
+/// Lighthill's elongated-body theory at the fluke with slender-body theory's virtual mass,
+/// Taylor's resistive drag on the fins, body and head (quadratic laws, smooth once the
+/// robot swims), and hydrostatics. Not the shipped `models/lighthill-slender.toml`: its
+/// shared hull's laws (the drag law's `|u|^0.6 u` along the axis, the body lift's
+/// `|u| v`) are rougher from rest, and the 3/8 rule's observed order drops to 2.5 on it.
+const LIGHTHILL: &str = r#"
+name = "lighthill-resistive"
+description = "Lighthill at the fluke, resistive drag elsewhere"
 
-/// The dolphin under Lighthill's elongated-body model with slender-body theory's virtual
-/// mass, swimming `pattern` for 20 s (Pattern IV: pectoral fins at 1 Hz, head at 30 deg).
+[[component]]
+type = "lighthill"
+virtual_mass = "slender-body"
+virtual_mass_scale = 1.0
+
+[[component]]
+type = "resistive"
+fin_normal_drag_coefficient = 1.28
+fin_tangential_drag_coefficient = 0.02
+body_cross_flow_coefficient = 1.2
+body_axial_friction_coefficient = 0.004
+strips = 20
+include_caudal = false
+
+[[component]]
+type = "hydrostatics"
+"#;
+
+/// The dolphin under [`LIGHTHILL`], swimming `pattern` for 20 s (Pattern IV: pectoral
+/// fins at 1 Hz, head at 30 deg).
 ///
 /// A fixed-step method's observed order is that of the roughest term of the right-hand
 /// side it crosses: the quasi-steady model's stroke-restarting Wagner factor and its
@@ -23,10 +48,7 @@ const LIGHTHILL: &str = include_str!("../models/lighthill-slender.toml");
 /// smooth along the motion, and the orders are the methods' own.
 fn lighthill_case(pattern: Pattern) -> Result<Simulation, tursiops::Error> {
     let sim = Simulation::dolphin()?;
-    let spec = ModelSpec::from_toml(
-        LIGHTHILL,
-        std::path::Path::new("models/lighthill-slender.toml"),
-    )?;
+    let spec = ModelSpec::from_toml(LIGHTHILL, std::path::Path::new("lighthill-resistive.toml"))?;
     let model = spec.build(sim.robot())?;
     let head = if pattern == Pattern::HeadAndFins {
         30f64

@@ -455,8 +455,7 @@ fn compare_explains_each_theory_and_gives_no_radius_to_a_robot_that_does_not_swi
             .any(|n| n.as_str().unwrap().contains(&format!("k = {k:.2}"))),
         "{qs}"
     );
-    // Elongated-body theory on a fluke of aspect ratio 3.7 names it; the plate's added
-    // mass brings the speed down to the others' order, slender-body theory's does not.
+    // Elongated-body theory on a fluke of aspect ratio 3.7 names it.
     // Thin-aerofoil theory is two-dimensional: the fluke's finite span is named.
     for name in ["lighthill", "lighthill-slender", "unsteady-foil"] {
         let r = row(name);
@@ -470,8 +469,12 @@ fn compare_explains_each_theory_and_gives_no_radius_to_a_robot_that_does_not_swi
         );
         assert!(r["radius_m"].as_f64().unwrap() > 0.0, "{r}");
     }
-    let qs_speed = speed("paper-quasi-steady");
-    assert!((speed("lighthill") / qs_speed - 1.0).abs() < 0.5, "{v}");
+    // On the one hull the two models share, the plate's added mass swims at thin-aerofoil
+    // theory's order; slender-body theory's, 4.3 times the plate's, much faster.
+    assert!(
+        (speed("lighthill") / speed("unsteady-foil") - 1.0).abs() < 0.5,
+        "{v}"
+    );
     assert!(speed("lighthill-slender") > 1.5 * speed("lighthill"), "{v}");
 }
 
