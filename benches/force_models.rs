@@ -34,7 +34,6 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("force_model");
     for file in [
         "paper-quasi-steady.toml",
-        "resistive.toml",
         "lighthill.toml",
         "unsteady-foil.toml",
     ] {

@@ -15,7 +15,7 @@ $T plot --pattern II --freq 0.5,1,1.5,2 --duration 300 --svg "$out/pattern-II.sv
 $T plot --pattern III --head-deg 10,20,30,40 --duration 300 --svg "$out/pattern-III.svg"
 $T plot --pattern IV --freq 1 --head-deg 10,20,30,40 --duration 300 --svg "$out/pattern-IV-a.svg"
 $T plot --pattern IV --head-deg 30 --freq 0.5,1,1.5,2 --duration 300 --svg "$out/pattern-IV-b.svg"
-$T plot --models models/paper-quasi-steady.toml,models/resistive.toml,models/lighthill.toml,models/lighthill-slender.toml,models/unsteady-foil.toml \
+$T plot --models models/paper-quasi-steady.toml,models/hull.toml,models/lighthill.toml,models/lighthill-slender.toml,models/unsteady-foil.toml \
   --pattern III --head-deg 10,20,30,40 --duration 300 --svg "$out/compare-III.svg"
 tmp=$(mktemp -d)
 $T simulate --pattern IV --head-deg 30 --freq 1 --out "$tmp/iv.csv" > /dev/null

@@ -14,8 +14,9 @@ fn recorded(sim: Simulation) -> Simulation {
     })
 }
 
+/// A model file under the checkout, `models/` or `tests/fixtures/models/`.
 fn model(file: &str) -> ModelSpec {
-    ModelSpec::load(format!("{}/models/{file}", env!("CARGO_MANIFEST_DIR"))).expect("model file")
+    ModelSpec::load(format!("{}/{file}", env!("CARGO_MANIFEST_DIR"))).expect("model file")
 }
 
 /// Straight swimming in its steady state: the cycle-mean surge force of all components
@@ -119,7 +120,9 @@ fn the_flukes_strouhal_number_and_reduced_frequency_are_the_hand_values() {
 #[test]
 fn the_resistive_robot_does_not_swim_and_has_no_radius() {
     let robot = Robot::dolphin().unwrap();
-    let m = model("resistive.toml").build(&robot).unwrap();
+    let m = model("tests/fixtures/models/resistive.toml")
+        .build(&robot)
+        .unwrap();
     let sim = recorded(
         Simulation::new(robot, Box::new(m))
             .gait(GaitParams {

@@ -18,7 +18,7 @@ mod mutation;
 use mutation::{apply, mutation};
 
 const MODEL: &str = include_str!("../models/paper-quasi-steady.toml");
-const RESISTIVE: &str = include_str!("../models/resistive.toml");
+const RESISTIVE: &str = include_str!("fixtures/models/resistive.toml");
 const LIGHTHILL: &str = include_str!("../models/lighthill.toml");
 const UNSTEADY_FOIL: &str = include_str!("../models/unsteady-foil.toml");
 const GAIT: &str = "pattern = \"IV\"\ndirection = \"right\"\npectoral_frequency_hz = 1.5\nhead_offset_deg = 30.0\ncaudal_amplitude_deg = 12.0\n[joints]\ncaudal = \"caudal\"\n";

@@ -123,7 +123,7 @@ pub fn calibrate(
         .iter()
         .zip(free)
         .map(|(v, p)| {
-            let [lower, upper] = p.bounds();
+            let [lower, upper] = setup.bounds.of(*p);
             if v.abs() > 1e-9 {
                 v.abs()
             } else {

@@ -55,5 +55,5 @@ pub use objective::{TREND_WEIGHT, residuals};
 pub use parameter::{Component, Location, Parameter, Unit, findings};
 pub use provenance::calibrated_model;
 pub use reference::{PAPER_REFERENCE, Point, Reference, Series};
-pub use setup::{Method, Setup};
+pub use setup::{Bounds, Method, Setup};
 pub use validate::{PointCheck, SeriesCheck, check_points, validate};

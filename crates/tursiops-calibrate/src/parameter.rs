@@ -610,6 +610,10 @@ pub fn findings(p: Parameter, value: f64, standard_error: f64) -> Vec<String> {
     let tol = 1e-6 * (upper - lower).abs().max(1e-12);
     if (value - lower).abs() <= tol || (value - upper).abs() <= tol {
         out.push(format!("on its search bound [{lower}, {upper}]"));
+    } else if (value - lo).abs() <= tol || (value - hi).abs() <= tol {
+        // A fit held to the physical range (`Bounds::Physical`) that ends on its edge:
+        // the data would take it further.
+        out.push(format!("on the edge of its physical range [{lo}, {hi}]"));
     }
     if !(standard_error.is_finite() && standard_error < 0.5 * value.abs()) {
         out.push(if standard_error.is_finite() {

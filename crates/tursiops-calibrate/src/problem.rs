@@ -1,6 +1,7 @@
 //! The calibration problem in the minimisers' scaled coordinates: a parameter vector `x`
 //! whose entry `k` is parameter `k`'s value over its scale (its start value, or a tenth of
-//! its search range when that is zero), projected onto the search bounds.
+//! its search range when that is zero), projected onto the bounds the setup names
+//! ([`crate::Bounds`]).
 
 use faer::Mat;
 use tursiops::Error;
@@ -31,7 +32,7 @@ impl Problem<'_> {
     /// Writes the point `x` (projected onto the bounds) into the setup's model.
     pub fn apply(&mut self, x: &[f64]) -> Result<(), Error> {
         for (p, (xi, s)) in self.params.iter().zip(x.iter().zip(&self.scale)) {
-            let [lower, upper] = p.bounds();
+            let [lower, upper] = self.setup.bounds.of(*p);
             self.setup.set(*p, (xi * s).clamp(lower, upper))?;
         }
         Ok(())
@@ -40,7 +41,7 @@ impl Problem<'_> {
     /// Projects `x` onto the bounds.
     pub fn clamp(&self, x: &mut [f64]) {
         for ((xi, s), p) in x.iter_mut().zip(&self.scale).zip(self.params) {
-            let [lower, upper] = p.bounds();
+            let [lower, upper] = self.setup.bounds.of(*p);
             *xi = (*xi * s).clamp(lower, upper) / s;
         }
     }
@@ -73,7 +74,7 @@ impl Problem<'_> {
                 };
                 let mut xp = x.to_vec();
                 let h = 1e-3 * x[k].abs().max(1e-2);
-                let mut sign = if (xp[k] + h) * scale[k] <= params[k].bounds()[1] {
+                let mut sign = if (xp[k] + h) * scale[k] <= base.bounds.of(params[k])[1] {
                     1.0
                 } else {
                     -1.0

@@ -8,7 +8,7 @@ use tursiops::Error;
 use crate::calibration::Calibration;
 use crate::objective::TREND_WEIGHT;
 use crate::parameter::findings;
-use crate::setup::{Method, Setup};
+use crate::setup::{Bounds, Method, Setup};
 
 /// The setup's model file with a `[provenance]` table recording a calibration.
 pub fn calibrated_model(
@@ -34,10 +34,14 @@ pub fn calibrated_model(
     prov.insert(
         "method".into(),
         toml::Value::String(format!(
-            "{} on relative errors{} and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
+            "{}{} on relative errors{} and trend violations (weight {TREND_WEIGHT}), metrics over the last {:.0} s of {:.0} s runs, planar, dopri5",
             match setup.method {
                 Method::LevenbergMarquardt => "Levenberg-Marquardt",
                 Method::NelderMead => "Nelder-Mead",
+            },
+            match setup.bounds {
+                Bounds::Search => "",
+                Bounds::Physical => " within the physical ranges",
             },
             if setup.norm_exponent == 2.0 {
                 String::new()
@@ -58,7 +62,7 @@ pub fn calibrated_model(
         if se.is_finite() {
             e.insert("standard_error".into(), toml::Value::Float(*se));
         }
-        let [lower, upper] = p.bounds();
+        let [lower, upper] = setup.bounds.of(*p);
         e.insert("lower".into(), toml::Value::Float(lower));
         e.insert("upper".into(), toml::Value::Float(upper));
         e.insert(

@@ -59,6 +59,32 @@ pub struct Setup {
     pub norm_exponent: f64,
     /// The minimiser calibration uses (default Levenberg-Marquardt).
     pub method: Method,
+    /// Where the fit may look (default: each parameter's search bounds, wider than its
+    /// physical range so that a fit pushing outside it shows as a finding).
+    pub bounds: Bounds,
+}
+
+/// The range a fit searches each parameter in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Bounds {
+    /// The search bounds ([`Parameter::bounds`]), wider than the physical range: a value
+    /// the data push outside it shows as a finding (default).
+    #[default]
+    Search,
+    /// The physical range ([`Parameter::physical_range`]): the best fit with every value
+    /// physical; a value that ends on the range's edge is a finding.
+    Physical,
+}
+
+impl Bounds {
+    /// The interval `p` is searched in.
+    #[must_use]
+    pub fn of(self, p: Parameter) -> [f64; 2] {
+        match self {
+            Bounds::Search => p.bounds(),
+            Bounds::Physical => p.physical_range(),
+        }
+    }
 }
 
 /// How [`calibrate`](crate::calibrate()) minimises.
@@ -87,6 +113,7 @@ impl Setup {
             full_duration: true,
             norm_exponent: 2.0,
             method: Method::default(),
+            bounds: Bounds::default(),
         }
     }
 

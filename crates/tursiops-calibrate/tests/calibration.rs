@@ -8,7 +8,7 @@ use std::path::Path;
 use tursiops::Robot;
 use tursiops::gait::Pattern;
 use tursiops::hydro::ModelSpec;
-use tursiops_calibrate::{Method, Parameter, Setup, calibrate};
+use tursiops_calibrate::{Bounds, Method, Parameter, Setup, calibrate, findings};
 use tursiops_calibrate::{Point, Reference};
 
 fn setup() -> Setup {
@@ -87,6 +87,43 @@ fn recovers_known_parameters(method: Method, norm: f64, iterations: usize) {
     }
     assert!(cal.rms < 1e-3, "rms {}", cal.rms);
     assert!(cal.unidentifiable.is_empty(), "{:?}", cal.unidentifiable);
+}
+
+/// Data made with a value outside the physical range: the search bounds find it (a
+/// finding, outside the range); held to the physical range, the fit ends on the range's
+/// edge, and says so.
+#[test]
+fn a_fit_held_to_the_physical_range_ends_on_its_edge() {
+    let p = Parameter::HeadCrossFlowCoefficient;
+    let [_, hi] = p.physical_range();
+    let truth_value = 1.8;
+    assert!(truth_value > hi && truth_value < p.bounds()[1]);
+    let mut truth = setup();
+    truth.set(p, truth_value).unwrap();
+    let data = synthetic(&truth);
+    for (bounds, want) in [(Bounds::Search, truth_value), (Bounds::Physical, hi)] {
+        let mut start = truth.clone();
+        start.set(p, 1.0).unwrap();
+        start.bounds = bounds;
+        let cal = calibrate(&mut start, &data, &[p], 20, &mut |_, _, _| {}).unwrap();
+        assert!(
+            (cal.values[0] - want).abs() < 1e-3 * want,
+            "{bounds:?}: fitted {} against {want}",
+            cal.values[0]
+        );
+        let said = findings(p, cal.values[0], cal.std_errors[0]);
+        let edge = said
+            .iter()
+            .any(|f| f.contains("on the edge of its physical range"));
+        let outside = said
+            .iter()
+            .any(|f| f.contains("outside its physical range"));
+        assert_eq!(
+            (edge, outside),
+            (bounds == Bounds::Physical, bounds == Bounds::Search),
+            "{said:?}"
+        );
+    }
 }
 
 #[test]

@@ -175,6 +175,11 @@ pub struct CalibrateArgs {
     /// a fit needs a few hundred).
     #[arg(long, value_name = "M", value_enum, default_value_t = MethodArg::Lm)]
     pub method: MethodArg,
+    /// Where each parameter is searched: `search` (its search bounds, wider than its
+    /// physical range, so that data pushing it outside show as a finding) or `physical`
+    /// (its physical range: the best fit with every value physical).
+    #[arg(long, value_name = "B", value_enum, default_value_t = BoundsArg::Search)]
+    pub bounds: BoundsArg,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -315,6 +320,15 @@ impl IntegratorArg {
         );
         kind
     }
+}
+
+/// The search interval of `calibrate --bounds`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum BoundsArg {
+    /// Each parameter's search bounds.
+    Search,
+    /// Each parameter's physical range.
+    Physical,
 }
 
 /// The minimiser of `calibrate --method`.

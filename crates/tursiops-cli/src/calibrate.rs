@@ -6,9 +6,11 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use serde_json::json;
-use tursiops_calibrate::{Method, Reference, Setup, calibrate as fit, calibrated_model, findings};
+use tursiops_calibrate::{
+    Bounds, Method, Reference, Setup, calibrate as fit, calibrated_model, findings,
+};
 
-use crate::args::{CalibrateArgs, MethodArg};
+use crate::args::{BoundsArg, CalibrateArgs, MethodArg};
 use crate::output::{check_output, finite, write_atomic};
 
 /// The minimiser of `--method` and its name on the command line (for the header of the
@@ -17,6 +19,14 @@ fn method_of(m: MethodArg) -> (Method, &'static str) {
     match m {
         MethodArg::Lm => (Method::LevenbergMarquardt, "lm"),
         MethodArg::NelderMead => (Method::NelderMead, "nelder-mead"),
+    }
+}
+
+/// The search interval of `--bounds` and its name on the command line.
+fn bounds_of(b: BoundsArg) -> (Bounds, &'static str) {
+    match b {
+        BoundsArg::Search => (Bounds::Search, "search"),
+        BoundsArg::Physical => (Bounds::Physical, "physical"),
     }
 }
 
@@ -45,6 +55,8 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
     setup.norm_exponent = a.norm_exponent;
     let (method, method_flag) = method_of(a.method);
     setup.method = method;
+    let (bounds, bounds_flag) = bounds_of(a.bounds);
+    setup.bounds = bounds;
     let free = &a.free;
     if free.len() > 8 {
         bail!("--free: {} parameters; at most 8 can be fitted", free.len());
@@ -130,7 +142,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
             "--out",
             out,
             format!(
-                "# Written by `tursiops calibrate --data {} --model {}{} --free {} --norm {} --method {} --iterations {} --duration {}`.\n{text}",
+                "# Written by `tursiops calibrate --data {} --model {}{} --free {} --norm {} --method {} --bounds {} --iterations {} --duration {}`.\n{text}",
                 a.data.display(),
                 a.setup.model,
                 a.setup
@@ -141,6 +153,7 @@ pub fn calibrate(a: CalibrateArgs) -> anyhow::Result<ExitCode> {
                 free.iter().map(|p| p.name()).collect::<Vec<_>>().join(","),
                 a.norm_exponent,
                 method_flag,
+                bounds_flag,
                 a.iterations,
                 a.duration_s
             )
@@ -201,6 +214,10 @@ mod tests {
         for &m in MethodArg::value_variants() {
             let clap_name = m.to_possible_value().map(|v| v.get_name().to_owned());
             assert_eq!(Some(method_of(m).1.to_owned()), clap_name, "{m:?}");
+        }
+        for &b in BoundsArg::value_variants() {
+            let clap_name = b.to_possible_value().map(|v| v.get_name().to_owned());
+            assert_eq!(Some(bounds_of(b).1.to_owned()), clap_name, "{b:?}");
         }
     }
 }

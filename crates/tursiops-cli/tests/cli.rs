@@ -381,15 +381,15 @@ fn a_gait_file_sets_the_pattern() {
 
 #[test]
 fn compare_explains_each_theory_and_gives_no_radius_to_a_robot_that_does_not_swim() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/");
-    let names = [
-        "paper-quasi-steady",
-        "resistive",
-        "lighthill",
-        "lighthill-slender",
-        "unsteady-foil",
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    let files = [
+        "models/paper-quasi-steady",
+        "tests/fixtures/models/resistive",
+        "models/lighthill",
+        "models/lighthill-slender",
+        "models/unsteady-foil",
     ];
-    let models: Vec<String> = names.iter().map(|n| format!("{dir}{n}.toml")).collect();
+    let models: Vec<String> = files.iter().map(|n| format!("{root}{n}.toml")).collect();
     let v = json(&[
         "compare",
         "--models",

@@ -356,10 +356,10 @@ impl From<Box<dyn ForceModel>> for Part {
 /// use tursiops_robot::Robot;
 /// let robot = Robot::dolphin()?;
 /// let paper = ModelSpec::paper()?.build(&robot)?;
-/// let resistive = ModelSpec::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/resistive.toml"))?
+/// let hull = ModelSpec::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hull.toml"))?
 ///     .build(&robot)?;
-/// let both = Composite::new("paper + resistive", vec![Box::new(paper), Box::new(resistive)]);
-/// assert_eq!(both.name(), "paper + resistive");
+/// let both = Composite::new("paper + hull", vec![Box::new(paper), Box::new(hull)]);
+/// assert_eq!(both.name(), "paper + hull");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct Composite {

@@ -170,6 +170,10 @@ pub struct QuasiSteady {
     /// (`-1/2 rho C_f 2 S |V_s| V_s` along the span; default 0). With
     /// [`DragInflow::Chordwise`] the spanwise flow meets no section drag, only this.
     pub skin_friction_coefficient: f64,
+    /// Whether the caudal fin gets these forces (default true); false when another
+    /// theory's component owns the fluke (Lighthill's, thin-aerofoil theory's), so that
+    /// models differing in the fluke alone share the pectoral fins' law.
+    pub include_caudal: bool,
 }
 
 /// The constants of one drag or lift element that depend only on the robot and the fluid:
@@ -271,6 +275,7 @@ impl Default for QuasiSteady {
             head_and_body_drag: true,
             blade_elements: 1,
             skin_friction_coefficient: 0.0,
+            include_caudal: true,
         }
     }
 }
@@ -775,6 +780,9 @@ impl QuasiSteady {
             .zip(&input.kinematics.surfaces)
             .enumerate()
         {
+            if surface.role == SurfaceRole::Caudal && !self.include_caudal {
+                continue;
+            }
             let computed;
             let c = match prepared.and_then(|p| p.surfaces.get(i)) {
                 Some(c) => c,
@@ -976,6 +984,9 @@ impl ForceModel for QuasiSteady {
         };
         for (fin, f) in [("caudal", &flow.caudal), ("pectoral", &flow.pectoral)] {
             let Some(f) = f else { continue };
+            if fin == "caudal" && !self.include_caudal {
+                continue;
+            }
             f.note_reduced_frequency(theory, fin, note);
             if self.lift_law != LiftLaw::Plate {
                 f.note_incidence(theory, fin, note);

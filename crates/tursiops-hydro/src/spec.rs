@@ -333,6 +333,10 @@ pub struct QuasiSteadySpec {
     /// Skin friction coefficient of a fin's faces against the spanwise flow (default 0).
     #[serde(default)]
     pub skin_friction_coefficient: f64,
+    /// Whether the caudal fin gets these forces (default true); false when another
+    /// component owns the fluke.
+    #[serde(default = "yes")]
+    pub include_caudal: bool,
 }
 
 fn single() -> usize {
@@ -896,6 +900,7 @@ impl QuasiSteadySpec {
             head_and_body_drag: self.head_and_body_drag,
             blade_elements: self.blade_elements,
             skin_friction_coefficient: self.skin_friction_coefficient,
+            include_caudal: self.include_caudal,
         }
     }
 }

@@ -149,3 +149,46 @@ fn model_files_check_the_element_count_and_friction() {
         assert!(err.contains(key) && err.contains("m.toml"), "{err}");
     }
 }
+
+/// `include_caudal = false` leaves the fluke to another component: its lift, drag and
+/// pressure are gone, and what remains is exactly the rest of the model.
+#[test]
+fn a_quasi_steady_component_without_the_caudal_fin_is_the_rest_of_the_model() {
+    let (robot, k, _) = dolphin_at_rest();
+    let body = BodyState {
+        linear_velocity_m_s: Vec3::new(0.3, 0.05, -0.1),
+        angular_velocity_rad_s: Vec3::new(0.0, 0.1, 0.2),
+        ..BodyState::default()
+    };
+    let input = ForceInput::new(&robot, &k, &body, 0.0);
+    for n in [1, 8] {
+        let all = elements(n);
+        let without = QuasiSteady {
+            include_caudal: false,
+            ..elements(n)
+        };
+        let mut rest = tursiops_hydro::Wrench::zero();
+        let mut caudal = tursiops_hydro::Wrench::zero();
+        all.for_each_component(&input, &mut |name, w| {
+            if name.starts_with("caudal") {
+                caudal += w;
+            } else {
+                rest += w;
+            }
+        });
+        assert!(
+            caudal.force.norm() > 1e-3,
+            "the fluke feels something: {caudal:?}"
+        );
+        let mut names = Vec::new();
+        without.for_each_component(&input, &mut |name, _| names.push(name.to_string()));
+        assert!(names.iter().all(|n| !n.starts_with("caudal")), "{names:?}");
+        let w = without.wrench(&input);
+        for (a, b) in [(w.force, rest.force), (w.torque, rest.torque)] {
+            assert!(
+                (a - b).norm() <= 1e-12 * (1.0 + b.norm()),
+                "n {n}: {a:?} vs {b:?}"
+            );
+        }
+    }
+}

@@ -14,13 +14,13 @@ use tursiops_hydro::{BodyState, ForceInput, ForceModel, ModelSpec, QuasiSteady, 
 use tursiops_robot::{JointMotion, Kinematics, Robot, Vec3};
 
 fn model_files() -> Vec<(String, ModelSpec)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     [
-        "paper-quasi-steady.toml",
-        "resistive.toml",
-        "lighthill.toml",
-        "lighthill-slender.toml",
-        "unsteady-foil.toml",
+        "models/paper-quasi-steady.toml",
+        "tests/fixtures/models/resistive.toml",
+        "models/lighthill.toml",
+        "models/lighthill-slender.toml",
+        "models/unsteady-foil.toml",
     ]
     .iter()
     .map(|f| (f.to_string(), ModelSpec::load(dir.join(f)).unwrap()))
