@@ -69,6 +69,11 @@ pub struct BenchArgs {
     /// and its cost.
     #[arg(long)]
     pub work_precision: bool,
+    /// Time only the command line's defaults on the standard case: RK4 at the step the
+    /// default tolerance picks, stopped once settled, as `simulate` runs it (a full
+    /// `bench` times it after the integrators).
+    #[arg(long, conflicts_with_all = ["integrator", "work_precision"])]
+    pub defaults: bool,
     /// Integrators of the work-precision diagram (default: all four).
     #[arg(
         long,

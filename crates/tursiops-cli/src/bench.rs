@@ -7,7 +7,8 @@ use anyhow::bail;
 use crate::args::BenchArgs;
 use crate::case::load_model_spec;
 
-/// One row of `tursiops bench`: the fastest of `--repeat` runs of one integrator.
+/// One row of `tursiops bench`: the fastest of `--repeat` runs of one integrator at
+/// dt 1 ms over 60 s.
 #[derive(Debug, serde::Serialize)]
 struct BenchRow {
     integrator: &'static str,
@@ -15,6 +16,20 @@ struct BenchRow {
     seconds: f64,
     steps_per_second: f64,
     us_per_step: f64,
+}
+
+/// The row of the command line's defaults: the standard case as `simulate` runs it,
+/// RK4 at the step the default tolerance picks by step halving, stopped once settled
+/// (at most 300 s). Its time is the whole of that, the halving's coarser runs included.
+#[derive(Debug, serde::Serialize)]
+struct DefaultRow {
+    integrator: &'static str,
+    setting: String,
+    seconds: f64,
+    steps: usize,
+    step_s: f64,
+    duration_s: f64,
+    estimated_error: Option<f64>,
 }
 
 pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
@@ -35,13 +50,45 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         }
         return crate::work_precision::work_precision(&a);
     }
-    let kinds: Vec<IntegratorKind> = match a.integrator {
-        None => IntegratorKind::ALL.to_vec(),
-        Some(arg) => vec![arg.kind()],
+    let kinds: Vec<IntegratorKind> = match (a.integrator, a.defaults) {
+        (_, true) => Vec::new(),
+        (None, false) => IntegratorKind::ALL.to_vec(),
+        (Some(arg), false) => vec![arg.kind()],
     };
     let gait = tursiops::work_precision::standard_gait();
     let spec = load_model_spec(&a.model)?;
     let mut rows = Vec::new();
+    // The defaults' row: alone (`--defaults`) or after every integrator (no `--integrator`).
+    let default_row = if a.integrator.is_none() {
+        let sim = Simulation::dolphin()?;
+        let model = spec.build(sim.robot())?;
+        let tolerance = tursiops::DEFAULT_TOLERANCE;
+        let sim = sim
+            .model(Box::new(model))
+            .gait(gait)
+            .integrator(IntegratorKind::Rk4)
+            .duration_s(300.0)
+            .tolerance(tolerance);
+        let mut best = f64::INFINITY;
+        let mut last = None;
+        for _ in 0..a.repeat {
+            let t0 = std::time::Instant::now();
+            let r = sim.run()?;
+            best = best.min(t0.elapsed().as_secs_f64());
+            last = Some(r);
+        }
+        last.map(|r| DefaultRow {
+            integrator: "rk4",
+            setting: format!("--tolerance {tolerance:e}, stopped when settled (at most 300 s)"),
+            seconds: best,
+            steps: r.steps,
+            step_s: r.step_s,
+            duration_s: r.duration_s,
+            estimated_error: r.estimated_error,
+        })
+    } else {
+        None
+    };
     for kind in kinds {
         let name = kind.name();
         // One simulation per integrator, its model built on the simulation's own robot,
@@ -71,20 +118,34 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         });
     }
     if a.json {
-        outln!("{}", serde_json::to_string_pretty(&rows)?);
+        let mut all: Vec<serde_json::Value> = rows
+            .iter()
+            .map(serde_json::to_value)
+            .collect::<Result<_, _>>()?;
+        if let Some(d) = &default_row {
+            all.push(serde_json::to_value(d)?);
+        }
+        outln!("{}", serde_json::to_string_pretty(&all)?);
     } else {
         outln!(
-            "standard case: dolphin, Pattern IV, pectoral 1 Hz, head 30 deg, dt 1 ms, 60 s simulated (best of {})",
+            "standard case: dolphin, Pattern IV, pectoral 1 Hz, head 30 deg{} (best of {})",
+            if a.defaults {
+                ""
+            } else {
+                ", dt 1 ms, 60 s simulated"
+            },
             a.repeat
         );
-        outln!(
-            "{:<10} {:>8} {:>12} {:>16} {:>12}",
-            "integrator",
-            "steps",
-            "seconds",
-            "steps_per_second",
-            "us_per_step"
-        );
+        if !rows.is_empty() {
+            outln!(
+                "{:<10} {:>8} {:>12} {:>16} {:>12}",
+                "integrator",
+                "steps",
+                "seconds",
+                "steps_per_second",
+                "us_per_step"
+            );
+        }
         for r in &rows {
             outln!(
                 "{:<10} {:>8} {:>12.4} {:>16.0} {:>12.3}",
@@ -93,6 +154,18 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
                 r.seconds,
                 r.steps_per_second,
                 r.us_per_step
+            );
+        }
+        if let Some(d) = &default_row {
+            outln!(
+                "the defaults ({}): {:.4} s for {:.1} s simulated at a {:.2} ms step, {} steps in the last run, estimated error {}",
+                d.setting,
+                d.seconds,
+                d.duration_s,
+                d.step_s * 1e3,
+                d.steps,
+                d.estimated_error
+                    .map_or_else(|| "none".to_string(), |e| format!("{e:.1e}"))
             );
         }
     }

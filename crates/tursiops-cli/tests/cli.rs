@@ -176,6 +176,25 @@ fn bad_input_exits_2_with_one_line() {
     assert!(err.contains("head_yaw") && err.contains("40.000"), "{err}");
 }
 
+/// `bench --defaults`: the standard case as `simulate` runs it, at the step the default
+/// tolerance picks (coarser than 1 ms), stopped once settled, within the tolerance.
+#[test]
+fn bench_times_the_defaults() {
+    let rows = json(&["bench", "--defaults", "--repeat", "1", "--json"]);
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 1, "{rows:?}");
+    let r = &rows[0];
+    assert_eq!(r["integrator"], "rk4");
+    assert!(
+        r["setting"].as_str().unwrap().contains("--tolerance 1e-4"),
+        "{r}"
+    );
+    assert!(r["step_s"].as_f64().unwrap() > 1e-3, "{r}");
+    assert!(r["duration_s"].as_f64().unwrap() < 300.0, "{r}");
+    assert!(r["estimated_error"].as_f64().unwrap() <= 1e-4, "{r}");
+    assert!(r["seconds"].as_f64().unwrap() > 0.0, "{r}");
+}
+
 #[test]
 fn bench_reports_the_standard_case_per_integrator() {
     let rows = json(&["bench", "--integrator", "euler", "--repeat", "1", "--json"]);
