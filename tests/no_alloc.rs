@@ -147,3 +147,29 @@ fn the_remus_step_loop_allocates_nothing() {
         "the rudder got there"
     );
 }
+
+/// Every shipped dolphin model's step loop: the hull component, the blade-element kernel,
+/// Lighthill's and thin-aerofoil theory's flukes.
+#[test]
+fn every_shipped_models_step_loop_allocates_nothing() {
+    for file in [
+        "models/hull.toml",
+        "models/lighthill.toml",
+        "models/lighthill-slender.toml",
+        "models/unsteady-foil.toml",
+    ] {
+        let robot = Robot::dolphin().unwrap();
+        let model = ModelSpec::load(file).unwrap().build(&robot).unwrap();
+        let sim = tursiops::Simulation::new(robot, Box::new(model))
+            .gait(GaitParams {
+                pattern: Pattern::HeadAndFins,
+                head_offset_rad: 0.5,
+                ..GaitParams::default()
+            })
+            .duration_s(5.0);
+        let mut run = sim.start().unwrap();
+        run.step().unwrap();
+        let n = allocations_during(|| while run.step().unwrap() {});
+        assert_eq!(n, 0, "{file}: the step loop allocated");
+    }
+}
