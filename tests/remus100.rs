@@ -101,7 +101,7 @@ fn the_remus_turning_circle_matches_fossens_simulator() {
             r.time_to_90_deg_s,
             r.tactical_diameter_m
         );
-        // The bars: 2% on the steady turn, the pitch's sign and 10% of its size.
+        // 2% on the steady turn, the pitch's sign and 10% of its size.
         assert!(rel(yaw, r.yaw_rate_rad_s) < 0.02, "{what}");
         assert!(rel(radius, r.radius_m) < 0.02, "{what}");
         assert!(rel(speed, r.speed_m_s) < 0.02, "{what}");

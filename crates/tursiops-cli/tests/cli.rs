@@ -1298,7 +1298,7 @@ fn settings_the_pattern_does_not_use_are_named() {
     assert!(!err.contains("--head-deg"), "{err}");
 }
 
-/// The command: the REMUS 100's turning circle from its files, at the default
+/// The REMUS 100's turning circle from its files through the command line, at the default
 /// step, and `robot` printing Fossen's mass, inertia and added mass.
 #[test]
 fn the_remus_turns_to_starboard_with_its_rudder_and_prints_fossens_masses() {
