@@ -1,7 +1,7 @@
-//! The step loop's batched force kernels: the same laws as the theories' modules, arranged
-//! for speed, in one private place so that the physics modules read as physics. Each
-//! kernel has a scalar reference in its theory's module that it is tested against
-//! (`tests` below, 1e-12 relative).
+//! The step loop's force kernels: the same laws as the theories' modules, arranged for
+//! speed, in one private place so that the physics modules read as physics. Each kernel
+//! has a reference in its theory's module, element by element, that it is tested against
+//! to 1e-12 relative (`quasi_steady`'s `kernel_tests`, on random states and options).
 //!
 //! # Blade elements of a plate-law fin
 //!
