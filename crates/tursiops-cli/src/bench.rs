@@ -32,8 +32,45 @@ struct DefaultRow {
     estimated_error: Option<f64>,
 }
 
+/// A row of `bench --json`.
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+enum Row<'a> {
+    Integrator(&'a BenchRow),
+    Defaults(&'a DefaultRow),
+}
+
+/// The standard case under `spec` with `integrator`: the dolphin, the model built on the
+/// simulation's own robot.
+fn standard_case(
+    spec: &tursiops::hydro::ModelSpec,
+    gait: tursiops::GaitParams,
+    integrator: tursiops::dynamics::IntegratorKind,
+) -> anyhow::Result<tursiops::Simulation> {
+    let sim = tursiops::Simulation::dolphin()?;
+    let model = spec.build(sim.robot())?;
+    Ok(sim.model(Box::new(model)).gait(gait).integrator(integrator))
+}
+
+/// The fastest wall time of `repeat` runs of `sim` (at least one; a run does not change
+/// it), with the last run's result.
+fn fastest(
+    sim: &tursiops::Simulation,
+    repeat: usize,
+) -> anyhow::Result<(f64, tursiops::SimulationResult)> {
+    let mut best = f64::INFINITY;
+    let mut last = None;
+    for _ in 0..repeat.max(1) {
+        let t0 = std::time::Instant::now();
+        let r = sim.run()?;
+        best = best.min(t0.elapsed().as_secs_f64());
+        last = Some(r);
+    }
+    last.map(|r| (best, r))
+        .ok_or_else(|| anyhow::anyhow!("no run was timed"))
+}
+
 pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
-    use tursiops::Simulation;
     use tursiops::dynamics::IntegratorKind;
     if a.repeat == 0 {
         bail!("--repeat 0: must be at least 1");
@@ -60,24 +97,12 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     let mut rows = Vec::new();
     // The defaults' row: alone (`--defaults`) or after every integrator (no `--integrator`).
     let default_row = if a.integrator.is_none() {
-        let sim = Simulation::dolphin()?;
-        let model = spec.build(sim.robot())?;
         let tolerance = tursiops::DEFAULT_TOLERANCE;
-        let sim = sim
-            .model(Box::new(model))
-            .gait(gait)
-            .integrator(IntegratorKind::Rk4)
+        let sim = standard_case(&spec, gait, IntegratorKind::Rk4)?
             .duration_s(300.0)
             .tolerance(tolerance);
-        let mut best = f64::INFINITY;
-        let mut last = None;
-        for _ in 0..a.repeat {
-            let t0 = std::time::Instant::now();
-            let r = sim.run()?;
-            best = best.min(t0.elapsed().as_secs_f64());
-            last = Some(r);
-        }
-        last.map(|r| DefaultRow {
+        let (best, r) = fastest(&sim, a.repeat)?;
+        Some(DefaultRow {
             integrator: "rk4",
             setting: format!("--tolerance {tolerance:e}, stopped when settled (at most 300 s)"),
             seconds: best,
@@ -91,24 +116,11 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     };
     for kind in kinds {
         let name = kind.name();
-        // One simulation per integrator, its model built on the simulation's own robot,
-        // run `repeat` times (a run does not change it).
-        let sim = Simulation::dolphin()?;
-        let model = spec.build(sim.robot())?;
-        let sim = sim
-            .model(Box::new(model))
-            .gait(gait)
-            .integrator(kind)
+        let sim = standard_case(&spec, gait, kind)?
             .dt_s(1e-3)
             .duration_s(60.0);
-        let mut best = f64::INFINITY;
-        let mut steps = 0;
-        for _ in 0..a.repeat {
-            let t0 = std::time::Instant::now();
-            let r = sim.run()?;
-            best = best.min(t0.elapsed().as_secs_f64());
-            steps = r.steps;
-        }
+        let (best, r) = fastest(&sim, a.repeat)?;
+        let steps = r.steps;
         rows.push(BenchRow {
             integrator: name,
             steps,
@@ -118,13 +130,9 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
         });
     }
     if a.json {
-        let mut all: Vec<serde_json::Value> = rows
-            .iter()
-            .map(serde_json::to_value)
-            .collect::<Result<_, _>>()?;
-        if let Some(d) = &default_row {
-            all.push(serde_json::to_value(d)?);
-        }
+        // Each row with its fields in their struct's order.
+        let mut all: Vec<Row<'_>> = rows.iter().map(Row::Integrator).collect();
+        all.extend(default_row.as_ref().map(Row::Defaults));
         outln!("{}", serde_json::to_string_pretty(&all)?);
     } else {
         outln!(

@@ -554,38 +554,24 @@ impl QuasiSteady {
     ) -> crate::kernels::PlateFin {
         let n = self.blade_elements.max(1);
         let inv_n = 1.0 / n as f64;
-        let omega = circulation.omega_body + k.angular_velocity_rad_s;
-        let wagner_per_m = if surface.role == SurfaceRole::Pectoral {
-            match self.wagner_time {
-                WagnerTime::Semichords => c.semichords_per_m,
-                WagnerTime::Paper => 1.0,
-                WagnerTime::Off | WagnerTime::Theodorsen => 0.0,
-            }
-        } else {
-            0.0
-        };
         crate::kernels::PlateFin {
             normal: k.normal,
             chord: k.chord,
             span: k.span,
             centroid: k.position_m,
             velocity: body.point_velocity(&k.position_m, &k.velocity_m_s),
-            omega,
+            omega: circulation.omega_body + k.angular_velocity_rad_s,
             span_m: c.span,
             strips: n,
             half_rho_area: c.half_rho_area * inv_n,
             drag: c.drag * inv_n * self.drag_scale,
             chordwise_drag: self.drag_inflow == DragInflow::Chordwise,
             slope: std::f64::consts::TAU * c.helmbold,
-            wagner_per_m,
+            wagner_per_m: self.wagner_per_m(surface, c),
             stroke_time_s: k.stroke_time_s,
             normal_force: self.normal_force_coefficient,
             suction: self.leading_edge_suction,
-            circulation_offset: if self.rotational_circulation {
-                0.25 * surface.chord_m * k.normal.dot(&omega.cross(&k.chord))
-            } else {
-                0.0
-            },
+            circulation_offset: self.circulation_offset(surface, k, circulation),
             induced: if self.induced_drag_efficiency > 0.0 {
                 c.inv_pi_ar * inv_e
             } else {
@@ -641,6 +627,12 @@ impl QuasiSteady {
         out
     }
 
+    /// Whether this component gives fins of `role` their forces ([`QuasiSteady::include_caudal`]).
+    #[inline]
+    fn covers(&self, role: SurfaceRole) -> bool {
+        role != SurfaceRole::Caudal || self.include_caudal
+    }
+
     /// Whether the pectoral fins' circulation lags at the beat frequency
     /// ([`WagnerTime::Theodorsen`], the [`LiftLaw::Plate`] law only).
     fn lags(&self) -> bool {
@@ -657,13 +649,43 @@ impl QuasiSteady {
         k: &ElementKinematics,
         u: f64,
     ) -> f64 {
+        let per_m = self.wagner_per_m(surface, c);
+        if per_m == 0.0 {
+            1.0
+        } else {
+            wagner_factor(per_m * u * k.stroke_time_s)
+        }
+    }
+
+    /// The factor of `|U| t_stroke` in the Wagner growth's time variable (eq. 20):
+    /// semichords per metre, 1 for the paper's `|V| t`, and 0 where the lift does not grow
+    /// (fins other than the pectoral ones, `off`, `theodorsen`).
+    #[inline(always)]
+    fn wagner_per_m(&self, surface: &Surface, c: &ElementConstants) -> f64 {
         if surface.role != SurfaceRole::Pectoral {
-            return 1.0;
+            return 0.0;
         }
         match self.wagner_time {
-            WagnerTime::Semichords => wagner_factor(c.semichords_per_m * u * k.stroke_time_s),
-            WagnerTime::Paper => wagner_factor(u * k.stroke_time_s),
-            WagnerTime::Off | WagnerTime::Theodorsen => 1.0,
+            WagnerTime::Semichords => c.semichords_per_m,
+            WagnerTime::Paper => 1.0,
+            WagnerTime::Off | WagnerTime::Theodorsen => 0.0,
+        }
+    }
+
+    /// With rotational circulation, how much less normal velocity the circulation sees
+    /// than the centroid has: the fin's rotation a quarter chord behind it; 0 without.
+    #[inline(always)]
+    fn circulation_offset(
+        &self,
+        surface: &Surface,
+        k: &ElementKinematics,
+        circulation: Circulation,
+    ) -> f64 {
+        if self.rotational_circulation {
+            let omega = circulation.omega_body + k.angular_velocity_rad_s;
+            0.25 * surface.chord_m * k.normal.dot(&omega.cross(&k.chord))
+        } else {
+            0.0
         }
     }
 
@@ -694,12 +716,7 @@ impl QuasiSteady {
         let slope = std::f64::consts::TAU * c.helmbold * wagner;
         // The normal velocity the circulation sees: at the centroid, or with rotational
         // circulation at the three-quarter-chord point, a quarter chord behind it.
-        let un_circulation = if self.rotational_circulation {
-            let omega = circulation.omega_body + k.angular_velocity_rad_s;
-            un - 0.25 * surface.chord_m * k.normal.dot(&omega.cross(&k.chord))
-        } else {
-            un
-        };
+        let un_circulation = un - self.circulation_offset(surface, k, circulation);
         // The wake's lag at the beat frequency (`WagnerTime::Theodorsen`).
         let un_circulation = match circulation.lag {
             Some(WakeLag { rate, beat }) => {
@@ -780,7 +797,7 @@ impl QuasiSteady {
             .zip(&input.kinematics.surfaces)
             .enumerate()
         {
-            if surface.role == SurfaceRole::Caudal && !self.include_caudal {
+            if !self.covers(surface.role) {
                 continue;
             }
             let computed;
@@ -982,9 +999,12 @@ impl ForceModel for QuasiSteady {
             LiftLaw::FlatPlate => "quasi-steady (flat-plate lift)",
             LiftLaw::PaperEq5 => "quasi-steady (paper eq. 5 lift)",
         };
-        for (fin, f) in [("caudal", &flow.caudal), ("pectoral", &flow.pectoral)] {
+        for (role, fin, f) in [
+            (SurfaceRole::Caudal, "caudal", &flow.caudal),
+            (SurfaceRole::Pectoral, "pectoral", &flow.pectoral),
+        ] {
             let Some(f) = f else { continue };
-            if fin == "caudal" && !self.include_caudal {
+            if !self.covers(role) {
                 continue;
             }
             f.note_reduced_frequency(theory, fin, note);
